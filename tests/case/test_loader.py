@@ -1,0 +1,92 @@
+"""Case files: validation, overrides and the messages a user sees."""
+
+import pytest
+import yaml
+
+from wcsph_spim.case.loader import CaseError, apply_override, load_case
+
+
+def write_case(tmp_path, cases_dir, edit):
+    data = yaml.safe_load((cases_dir / "hydrostatic_tank.yaml").read_text())
+    edit(data)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_every_shipped_case_validates(cases_dir):
+    files = sorted(cases_dir.glob("*.yaml"))
+    assert files
+    for f in files:
+        loaded = load_case(f)
+        assert loaded.case.name == f.stem
+
+
+def test_unknown_key_is_rejected_with_its_path(tmp_path, cases_dir):
+    path = write_case(tmp_path, cases_dir, lambda d: d["fluid"].update(viscosity_typo=0.1))
+    with pytest.raises(CaseError) as exc:
+        load_case(path)
+    msg = str(exc.value)
+    assert str(path) in msg and "fluid.viscosity_typo" in msg and "Extra inputs are not permitted" in msg
+
+
+def test_negative_density_names_the_field_value_and_range(tmp_path, cases_dir):
+    path = write_case(tmp_path, cases_dir, lambda d: d["fluid"].update(density_kg_per_m3=-1000))
+    with pytest.raises(CaseError) as exc:
+        load_case(path)
+    msg = str(exc.value)
+    assert "fluid.density_kg_per_m3 = -1000" in msg
+    assert ">= 500" in msg and "<= 2000" in msg and "kg/m^3" in msg
+
+
+def test_wrong_type_is_rejected(tmp_path, cases_dir):
+    path = write_case(tmp_path, cases_dir, lambda d: d["discretisation"].update(dx_m="fine"))
+    with pytest.raises(CaseError, match=r"discretisation\.dx_m = 'fine'.*valid number"):
+        load_case(path)
+
+
+def test_wall_thinner_than_kernel_support_is_an_error(tmp_path, cases_dir):
+    path = write_case(tmp_path, cases_dir, lambda d: d["discretisation"].update(wall_layers=2))
+    with pytest.raises(CaseError, match="thinner than the kernel support"):
+        load_case(path)
+
+
+def test_low_sound_speed_warns(cases_dir):
+    loaded = load_case(cases_dir / "hydrostatic_tank.yaml", ["fluid.sound_speed_m_per_s=20"])
+    assert any("10 x the expected largest speed" in w for w in loaded.warnings)
+
+
+def test_override_sets_nested_and_list_fields(cases_dir):
+    loaded = load_case(cases_dir / "hydrostatic_tank.yaml",
+                       ["discretisation.dx_m=0.05", "probes.0.x_m=0.25", "time.fixed_dt_s=1e-4",
+                        "fluid.density_diffusion=null"])
+    case = loaded.case
+    assert case.discretisation.dx_m == 0.05 and case.probes[0].x_m == 0.25
+    assert case.time.fixed_dt_s == 1e-4 and case.fluid.density_diffusion is None
+
+
+def test_override_of_unknown_path_is_rejected(cases_dir):
+    with pytest.raises(CaseError, match=r"time\.end_tme_s.*\(from --set\).*Extra inputs"):
+        load_case(cases_dir / "hydrostatic_tank.yaml", ["time.end_tme_s=1"])
+    with pytest.raises(CaseError, match="index 9 is out of range"):
+        load_case(cases_dir / "hydrostatic_tank.yaml", ["probes.9.x_m=1"])
+    with pytest.raises(CaseError, match="expected dotted.path=value"):
+        load_case(cases_dir / "hydrostatic_tank.yaml", ["time.end_time_s"])
+
+
+def test_override_value_is_validated_like_the_file(cases_dir):
+    with pytest.raises(CaseError, match=r"time\.cfl = 3.*\(from --set\).*<= 1"):
+        load_case(cases_dir / "hydrostatic_tank.yaml", ["time.cfl=3"])
+
+
+def test_apply_override_creates_missing_sections():
+    data = {"time": {}}
+    apply_override(data, "output.field_interval_s=0.5")
+    assert data["output"] == {"field_interval_s": 0.5}
+
+
+def test_yaml_syntax_error_names_the_line(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("name: x\nfluid: [unclosed\n")
+    with pytest.raises(CaseError, match=r"broken.yaml: not valid YAML at line"):
+        load_case(path)

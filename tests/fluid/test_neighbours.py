@@ -1,0 +1,33 @@
+import numpy as np
+
+from wcsph_spim.fluid.neighbours import CellGrid, count_pairs_within
+
+
+def brute_force_pairs(x, y, radius):
+    d2 = (x[:, None] - x[None, :]) ** 2 + (y[:, None] - y[None, :]) ** 2
+    i, j = np.nonzero(d2 < radius * radius)
+    keep = i != j
+    return set(zip(i[keep].tolist(), j[keep].tolist()))
+
+
+def test_cell_list_finds_exactly_the_brute_force_pairs():
+    rng = np.random.default_rng(7)
+    for n, radius in [(500, 0.05), (2000, 0.031), (50, 0.4)]:
+        x = rng.uniform(-0.3, 0.7, n)
+        y = rng.uniform(0.1, 1.1, n)
+        grid = CellGrid.covering(-0.3, 0.7, 0.1, 1.1, radius, n)
+        assert grid.build(x, y) == 0
+        count = count_pairs_within(x, y, radius, *grid.args(), np.empty(0, np.int64), np.empty(0, np.int64))
+        out_i, out_j = np.empty(count, np.int64), np.empty(count, np.int64)
+        count_pairs_within(x, y, radius, *grid.args(), out_i, out_j)
+        found = set(zip(out_i.tolist(), out_j.tolist()))
+        assert len(found) == count
+        assert found == brute_force_pairs(x, y, radius)
+
+
+def test_cell_list_reports_particles_outside_the_grid():
+    x = np.array([0.1, 0.5, 2.0, np.nan])
+    y = np.array([0.1, 0.5, 0.5, 0.5])
+    grid = CellGrid.covering(0.0, 1.0, 0.0, 1.0, 0.25, 4)
+    assert grid.build(x, y) == 2
+    assert list(grid.cell_of[2:]) == [-1, -1]

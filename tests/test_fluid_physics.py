@@ -1,0 +1,68 @@
+"""Fluid physics on problems with known answers: hydrostatics and the dam break."""
+
+import numpy as np
+import pytest
+
+from wcsph_spim.analysis.reference import load_curve
+from wcsph_spim.case.loader import load_case
+from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.runner import run_case
+
+G = 9.81
+RHO0 = 1000.0
+
+
+@pytest.fixture(scope="module")
+def hydrostatic_run(tmp_path_factory):
+    from tests.conftest import CASES
+
+    dx = 0.05
+    loaded = load_case(CASES / "hydrostatic_tank.yaml",
+                       [f"discretisation.dx_m={dx}", "probes.0.y_m=0.05", "output.field_interval_s=null"])
+    result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
+    return loaded, result, read_probe_csv(result.out_dir / "probes.csv")
+
+
+def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run):
+    loaded, result, history = hydrostatic_run
+    assert result.completed
+    surface = loaded.case.fluid.blocks[0].y_max_m
+    settled = history["time_s"] >= 4.0
+    for probe in loaded.case.probes:
+        if probe.kind != "pressure":
+            continue
+        expected = RHO0 * G * (surface - probe.y_m)
+        measured = history[probe.column][settled].mean()
+        assert measured == pytest.approx(expected, rel=0.02), probe.name
+
+
+def test_hydrostatic_column_comes_to_rest_without_penetration(hydrostatic_run):
+    _, result, history = hydrostatic_run
+    energy = history["fluid_kinetic_energy_J_per_m"]
+    # the square start lattice rearranges once (peak near t = 2 s); viscosity then damps it
+    t = history["time_s"]
+    one_second_before = np.interp(t[-1] - 1.0, t, energy)
+    assert energy[-1] < 0.01 * energy.max()
+    assert energy[-1] < 0.5 * one_second_before
+    assert result.summary["wall_penetrations"] == 0
+    assert result.summary["max_density_deviation"] < 0.01
+
+
+def test_dam_break_front_follows_koshizuka_oka(tmp_path):
+    from tests.conftest import CASES, ROOT
+
+    loaded = load_case(CASES / "dam_break.yaml", ["discretisation.dx_m=0.04", "time.end_time_s=0.58",
+                                                  "output.field_interval_s=null"])
+    result = run_case(loaded, tmp_path)
+    assert result.completed and result.summary["wall_penetrations"] == 0
+    history = read_probe_csv(tmp_path / "probes.csv")
+    reference = load_curve(ROOT / "reference" / "dam_break_front_koshizuka_oka_1996.csv", "K&O",
+                           time_scale_s=1.0 / np.sqrt(2 * G / 1.0))
+    scaled = reference.t_s * np.sqrt(2 * G)
+    window = (scaled >= 0.5) & (scaled <= 2.5)
+    assert window.sum() >= 5
+    simulated = np.interp(reference.t_s[window], history["time_s"], history["front_x_m"])
+    relative = np.abs(simulated - reference.value[window]) / reference.value[window]
+    assert relative.max() < 0.10, relative
+    # the summary computes the same comparison from the case's own reference entry
+    assert result.summary["errors"][0]["relative_l2"] < 0.10

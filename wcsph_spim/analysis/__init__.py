@@ -1,0 +1,1 @@
+"""Comparisons of run histories with reference data (CASES.md, 'Error measures')."""

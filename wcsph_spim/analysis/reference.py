@@ -1,0 +1,88 @@
+"""Reference curves and the error measures of CASES.md.
+
+- Time histories: relative L2 error on the reference's own time points, over the reference's
+  range (or a window), with the simulation interpolated onto them.
+- Peaks: relative error of the peak value and absolute error of its time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+def read_reference_csv(path: Path) -> np.ndarray:
+    """Numeric rows of a reference CSV; '#' comment lines and a non-numeric header are skipped."""
+    rows = []
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            text = line.strip()
+            if not text or text.startswith("#"):
+                continue
+            try:
+                rows.append([float(v) for v in text.split(",")])
+            except ValueError:
+                if rows:
+                    raise ValueError(f"{path}: non-numeric row after data: {text!r}") from None
+    if not rows:
+        raise ValueError(f"{path}: no numeric rows")
+    return np.array(rows)
+
+
+@dataclass(frozen=True)
+class Curve:
+    t_s: np.ndarray
+    value: np.ndarray
+    label: str
+    source: str
+
+    def window(self, start: float | None, end: float | None) -> "Curve":
+        keep = np.ones(self.t_s.size, bool)
+        if start is not None:
+            keep &= self.t_s >= start
+        if end is not None:
+            keep &= self.t_s <= end
+        return Curve(self.t_s[keep], self.value[keep], self.label, self.source)
+
+
+def load_curve(path: Path, label: str, time_column: int = 0, value_column: int = 1,
+               time_scale_s: float = 1.0, value_scale: float = 1.0) -> Curve:
+    data = read_reference_csv(path)
+    order = np.argsort(data[:, time_column], kind="stable")
+    return Curve(data[order, time_column] * time_scale_s, data[order, value_column] * value_scale,
+                 label, str(path))
+
+
+def relative_l2(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> float:
+    """sqrt(sum (sim - ref)^2 / sum ref^2) on the reference points inside the simulated range."""
+    inside = (ref.t_s >= sim_t[0]) & (ref.t_s <= sim_t[-1])
+    if inside.sum() < 2:
+        return float("nan")
+    sim_on_ref = np.interp(ref.t_s[inside], sim_t, sim_v)
+    ref_v = ref.value[inside]
+    return float(np.sqrt(np.sum((sim_on_ref - ref_v) ** 2) / np.sum(ref_v ** 2)))
+
+
+def peak(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:
+    i = int(np.nanargmax(v))
+    return float(v[i]), float(t[i])
+
+
+def compare(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> dict:
+    """Every error measure of one probe history against one reference curve."""
+    keep = np.isfinite(sim_v)
+    sim_t, sim_v = sim_t[keep], sim_v[keep]
+    inside = (sim_t >= ref.t_s[0]) & (sim_t <= ref.t_s[-1])
+    out = {"reference": ref.label, "file": Path(ref.source).name,
+           "window_s": [float(ref.t_s[0]), float(ref.t_s[-1])],
+           "relative_l2": relative_l2(sim_t, sim_v, ref)}
+    if inside.sum() >= 1:
+        ref_peak, ref_peak_t = peak(ref.t_s, ref.value)
+        sim_peak, sim_peak_t = peak(sim_t[inside], sim_v[inside])
+        out.update({"peak_reference": ref_peak, "peak_simulated": sim_peak,
+                    "peak_relative_error": (sim_peak - ref_peak) / ref_peak if ref_peak else float("nan"),
+                    "peak_time_reference_s": ref_peak_t, "peak_time_simulated_s": sim_peak_t,
+                    "peak_time_error_s": sim_peak_t - ref_peak_t})
+    return out

@@ -1,0 +1,231 @@
+"""Case schema: every field of a case file, with its unit and physical range.
+
+A case is data. These pydantic models reject unknown keys, check each number against a physical
+range, and run the cross-field checks that a single field cannot (a wall thinner than the kernel
+support, water outside the tank, a probe outside the domain). Warnings that do not stop a run
+(a sound speed too low for weak compressibility) come from `case_warnings`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Optional, Union
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class Strict(BaseModel):
+    """Base: unknown keys are errors, never silently ignored."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class Box(Strict):
+    """An axis-aligned rectangle [x_min, x_max] x [y_min, y_max] in metres."""
+
+    x_min_m: float = Field(description="left edge [m]", ge=-1e3, le=1e3)
+    x_max_m: float = Field(description="right edge [m]", ge=-1e3, le=1e3)
+    y_min_m: float = Field(description="bottom edge [m]", ge=-1e3, le=1e3)
+    y_max_m: float = Field(description="top edge [m]", ge=-1e3, le=1e3)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Box":
+        if self.x_max_m <= self.x_min_m:
+            raise ValueError(f"x_max_m ({self.x_max_m}) must be greater than x_min_m ({self.x_min_m})")
+        if self.y_max_m <= self.y_min_m:
+            raise ValueError(f"y_max_m ({self.y_max_m}) must be greater than y_min_m ({self.y_min_m})")
+        return self
+
+    def contains(self, other: "Box", tol: float = 1e-12) -> bool:
+        return (other.x_min_m >= self.x_min_m - tol and other.x_max_m <= self.x_max_m + tol
+                and other.y_min_m >= self.y_min_m - tol and other.y_max_m <= self.y_max_m + tol)
+
+
+class DensityDiffusion(Strict):
+    """delta-SPH density diffusion (Molteni & Colagrossi 2009), NUMERICS.md section 1."""
+
+    delta: float = Field(0.1, description="diffusion coefficient delta [-]", ge=0.0, le=1.0)
+    hydrostatic_correction: bool = Field(
+        True, description="subtract the hydrostatic density difference (Fourtakas et al. 2019)")
+
+
+class Fluid(Strict):
+    density_kg_per_m3: float = Field(1000.0, description="reference density rho0 [kg/m^3]", ge=500.0, le=2000.0)
+    sound_speed_m_per_s: float = Field(description="artificial sound speed c0 [m/s]", ge=1.0, le=5000.0)
+    gravity_m_per_s2: float = Field(9.81, description="gravity magnitude, acting along -y [m/s^2]", ge=0.0, le=100.0)
+    artificial_viscosity_alpha: float = Field(
+        0.02, description="Monaghan artificial viscosity alpha [-]", ge=0.0, le=2.0)
+    density_diffusion: Optional[DensityDiffusion] = Field(
+        default_factory=DensityDiffusion, description="delta-SPH term; null switches it off")
+    free_surface_threshold: Optional[float] = Field(
+        0.8, description="kernel sum below which a particle is on the free surface and gets p = 0 [-]; "
+        "null switches detection off", ge=0.5, le=0.99)
+    expected_max_speed_m_per_s: Optional[float] = Field(
+        None, description="largest flow speed expected [m/s], for the c0 >= 10 max|v| check; "
+        "default sqrt(2 g H) of the tallest water block", gt=0.0, le=1000.0)
+    blocks: list[Box] = Field(description="rectangles filled with water at rest", min_length=1)
+
+
+class Tank(Strict):
+    """Open-topped rectangular tank: walls on the left, right and bottom of this box."""
+
+    x_min_m: float = Field(description="inner face of the left wall [m]", ge=-1e3, le=1e3)
+    x_max_m: float = Field(description="inner face of the right wall [m]", ge=-1e3, le=1e3)
+    y_min_m: float = Field(description="inner face of the bottom [m]", ge=-1e3, le=1e3)
+    y_max_m: float = Field(description="top of the side walls [m]", ge=-1e3, le=1e3)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Tank":
+        if self.x_max_m <= self.x_min_m or self.y_max_m <= self.y_min_m:
+            raise ValueError("tank needs x_max_m > x_min_m and y_max_m > y_min_m")
+        return self
+
+    @property
+    def box(self) -> Box:
+        return Box(x_min_m=self.x_min_m, x_max_m=self.x_max_m, y_min_m=self.y_min_m, y_max_m=self.y_max_m)
+
+
+class Discretisation(Strict):
+    dx_m: float = Field(description="particle spacing dx [m]", gt=0.0, le=1.0)
+    smoothing_length_ratio: float = Field(
+        1.3, description="smoothing length h / dx [-] (kernel support 2h)", ge=1.0, le=2.0)
+    wall_layers: Optional[int] = Field(
+        None, description="layers of dummy particles in every wall [-]; default ceil(2h/dx)", ge=1, le=10)
+
+    @property
+    def h_m(self) -> float:
+        return self.smoothing_length_ratio * self.dx_m
+
+    @property
+    def resolved_wall_layers(self) -> int:
+        if self.wall_layers is not None:
+            return self.wall_layers
+        return int(math.ceil(2.0 * self.smoothing_length_ratio - 1e-9))
+
+
+class TimeControl(Strict):
+    end_time_s: float = Field(description="simulated time at which the run ends [s]", gt=0.0, le=1000.0)
+    cfl: float = Field(0.25, description="CFL number of the acoustic step h/(c0+|v|) [-]", gt=0.0, le=1.0)
+    fixed_dt_s: Optional[float] = Field(
+        None, description="fixed time step [s]; null for the adaptive CFL and force step", gt=0.0, le=1.0)
+    reorder_interval_steps: int = Field(
+        25, description="steps between cell-order sorts of the fluid particles (memory locality) [-]",
+        ge=1, le=100000)
+
+
+class PressureProbe(Strict):
+    kind: Literal["pressure"]
+    name: str = Field(description="probe name, first part of its CSV column", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
+    x_m: float = Field(description="probe x [m]", ge=-1e3, le=1e3)
+    y_m: float = Field(description="probe y [m]", ge=-1e3, le=1e3)
+
+    @property
+    def column(self) -> str:
+        return f"{self.name}_pressure_Pa"
+
+
+class FrontProbe(Strict):
+    kind: Literal["front_position"]
+    name: str = Field(description="probe name, first part of its CSV column", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
+
+    @property
+    def column(self) -> str:
+        return f"{self.name}_x_m"
+
+
+class KineticEnergyProbe(Strict):
+    kind: Literal["kinetic_energy"]
+    name: str = Field(description="probe name, first part of its CSV column", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
+
+    @property
+    def column(self) -> str:
+        return f"{self.name}_kinetic_energy_J_per_m"
+
+
+Probe = Annotated[Union[PressureProbe, FrontProbe, KineticEnergyProbe], Field(discriminator="kind")]
+
+
+class Output(Strict):
+    probe_interval_s: float = Field(description="simulated time between probe samples [s]", gt=0.0, le=100.0)
+    field_interval_s: Optional[float] = Field(
+        None, description="simulated time between particle field frames [s]; null writes none", gt=0.0, le=100.0)
+
+
+class ReferenceCurve(Strict):
+    """A reference history to compare one probe column with (CASES.md, 'Error measures')."""
+
+    column: str = Field(description="probe column compared, e.g. front_x_m")
+    file: str = Field(description="CSV file, relative to the case file; '#' lines are comments")
+    label: str = Field(description="what the curve is, e.g. 'Koshizuka & Oka 1996 experiment'")
+    time_column: int = Field(0, description="column index of time in the file", ge=0, le=50)
+    value_column: int = Field(1, description="column index of the value in the file", ge=0, le=50)
+    time_scale_s: float = Field(1.0, description="file time x this = time [s]", gt=0.0)
+    value_scale: float = Field(1.0, description="file value x this = probe value in the column's unit")
+    window_s: Optional[tuple[float, float]] = Field(
+        None, description="[start, end] of the compared time range [s]; default the reference's range")
+
+
+class Case(Strict):
+    name: str = Field(description="case name, also the default run folder", pattern=r"^[a-z0-9_]+$")
+    description: str = Field("", description="one line shown by `wcsph-spim cases`")
+    fluid: Fluid
+    tank: Tank
+    discretisation: Discretisation
+    time: TimeControl
+    probes: list[Probe] = Field(default_factory=list)
+    output: Output
+    references: list[ReferenceCurve] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> "Case":
+        d = self.discretisation
+        support = 2.0 * d.h_m
+        if d.resolved_wall_layers * d.dx_m < support - 1e-12:
+            raise ValueError(
+                f"discretisation.wall_layers: {d.resolved_wall_layers} layers x dx {d.dx_m} m = "
+                f"{d.resolved_wall_layers * d.dx_m:.4g} m is thinner than the kernel support 2h = {support:.4g} m; "
+                f"use at least {math.ceil(support / d.dx_m - 1e-9)} layers")
+        tank_box = self.tank.box
+        for i, block in enumerate(self.fluid.blocks):
+            if not tank_box.contains(block):
+                raise ValueError(f"fluid.blocks.{i} lies outside the tank {tank_box.model_dump()}")
+        names = [p.name for p in self.probes]
+        if len(set(names)) != len(names):
+            raise ValueError(f"probes: names must be unique, got {names}")
+        for i, probe in enumerate(self.probes):
+            if isinstance(probe, PressureProbe):
+                if not (tank_box.x_min_m <= probe.x_m <= tank_box.x_max_m
+                        and tank_box.y_min_m <= probe.y_m <= tank_box.y_max_m):
+                    raise ValueError(f"probes.{i} ({probe.name}) at ({probe.x_m}, {probe.y_m}) m is outside the tank")
+        fi, pi = self.output.field_interval_s, self.output.probe_interval_s
+        if fi is not None and abs(fi / pi - round(fi / pi)) > 1e-6:
+            raise ValueError(f"output.field_interval_s ({fi} s) must be a whole multiple of "
+                             f"output.probe_interval_s ({pi} s)")
+        columns = {p.column for p in self.probes}
+        for i, ref in enumerate(self.references):
+            if ref.column not in columns:
+                raise ValueError(f"references.{i}.column '{ref.column}' is not a probe column; "
+                                 f"the probes give {sorted(columns)}")
+        return self
+
+    def expected_max_speed(self) -> float:
+        if self.fluid.expected_max_speed_m_per_s is not None:
+            return self.fluid.expected_max_speed_m_per_s
+        height = max(b.y_max_m - b.y_min_m for b in self.fluid.blocks)
+        return math.sqrt(2.0 * max(self.fluid.gravity_m_per_s2, 1e-12) * height)
+
+
+def case_warnings(case: Case) -> list[str]:
+    """Checks that do not stop a run but that its user must see."""
+    out: list[str] = []
+    c0 = case.fluid.sound_speed_m_per_s
+    vmax = case.expected_max_speed()
+    if c0 < 10.0 * vmax:
+        out.append(f"fluid.sound_speed_m_per_s = {c0:g} m/s is below 10 x the expected largest speed "
+                   f"{vmax:.3g} m/s: density may vary by more than 1 % (weak compressibility)")
+    if case.time.fixed_dt_s is not None:
+        stable = case.discretisation.h_m / (c0 + vmax)
+        if case.time.fixed_dt_s > stable:
+            out.append(f"time.fixed_dt_s = {case.time.fixed_dt_s:g} s exceeds the acoustic limit "
+                       f"h/(c0 + v) = {stable:.3g} s (CFL 1)")
+    return out

@@ -1,0 +1,108 @@
+"""Command line: `wcsph-spim run | validate | cases`.
+
+Exit codes: 0 success; 2 a case file or option that cannot be used (nothing is written);
+3 a run stopped by a guard (outputs flushed, cause in summary.json).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+from .case.loader import CaseError, LoadedCase, load_case, resolved_yaml
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Water entry of rigid and elastic bodies: WCSPH fluid coupled with an ES-PIM solid.")
+err = Console(stderr=True)
+
+REPO_CASES = Path(__file__).resolve().parent.parent / "cases"
+
+SetOption = typer.Option(None, "--set", help="override a case field: dotted.path=value (repeatable)")
+DxOption = typer.Option(None, "--dx", help="particle spacing dx [m] (same as --set discretisation.dx_m=...)")
+EndOption = typer.Option(None, "--end-time", help="simulated end time [s] (same as --set time.end_time_s=...)")
+
+
+def _load(case: Path, sets: Optional[List[str]], dx: Optional[float], end_time: Optional[float]) -> LoadedCase:
+    overrides = list(sets or [])
+    if dx is not None:
+        overrides.append(f"discretisation.dx_m={dx!r}")
+    if end_time is not None:
+        overrides.append(f"time.end_time_s={end_time!r}")
+    try:
+        loaded = load_case(case, overrides)
+    except CaseError as exc:
+        err.print(f"[red]error:[/red] {exc}", highlight=False, markup=True, soft_wrap=True)
+        raise typer.Exit(2)
+    for w in loaded.warnings:
+        err.print(f"[yellow]warning:[/yellow] {w}", highlight=False, soft_wrap=True)
+    return loaded
+
+
+@app.command()
+def validate(case: Path = typer.Argument(..., help="case file (YAML)"),
+             set_: Optional[List[str]] = SetOption, dx: Optional[float] = DxOption,
+             end_time: Optional[float] = EndOption) -> None:
+    """Print the fully resolved case (defaults filled) or its errors (exit 2)."""
+    loaded = _load(case, set_, dx, end_time)
+    sys.stdout.write(resolved_yaml(loaded.case))
+
+
+@app.command()
+def run(case: Path = typer.Argument(..., help="case file (YAML)"),
+        out_dir: Optional[Path] = typer.Option(None, "--out", help="run directory [default runs/<case name>]"),
+        set_: Optional[List[str]] = SetOption, dx: Optional[float] = DxOption,
+        end_time: Optional[float] = EndOption,
+        quiet: bool = typer.Option(False, "--quiet", help="no progress bar")) -> None:
+    """Run a case and write case.yaml, probes.csv, fields.xdmf/.h5 and summary.json."""
+    loaded = _load(case, set_, dx, end_time)
+    from .runner import run_case   # numba kernels load only when a run needs them
+
+    target = out_dir if out_dir is not None else Path("runs") / loaded.case.name
+    end = loaded.case.time.end_time_s
+    show = not quiet and sys.stderr.isatty()
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                  TextColumn("t = {task.fields[t_ms]:.4g} / {task.fields[end_ms]:.4g} ms"),
+                  TextColumn("step {task.fields[step]}"), TimeElapsedColumn(), TextColumn("ETA"),
+                  TimeRemainingColumn(), console=err, disable=not show, transient=False) as bar:
+        task = bar.add_task(loaded.case.name, total=end, t_ms=0.0, end_ms=end * 1e3, step=0)
+
+        def progress(t_s: float, step: int) -> None:
+            bar.update(task, completed=t_s, t_ms=t_s * 1e3, step=step)
+
+        result = run_case(loaded, target, progress=progress)
+    s = result.summary
+    err.print(f"{s['status']}: {s['steps']} steps, {s['simulated_time_s']:.6g} s simulated in "
+              f"{s['wall_time_s']:.1f} s wall; {s['particles']['fluid']} fluid + {s['particles']['dummy']} dummy "
+              f"particles; max |rho-rho0|/rho0 = {s['max_density_deviation']:.3g}; output in {target}",
+              highlight=False)
+    for e in s["errors"]:
+        err.print(f"  {e['column']} vs {e['reference']}: relative L2 = {e['relative_l2']:.3g}", highlight=False)
+    if not result.completed:
+        err.print(f"[red]stopped:[/red] {s['cause']}: {s['message']}", highlight=False)
+        raise typer.Exit(3)
+
+
+@app.command()
+def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of case files")) -> None:
+    """List the shipped cases, one line each."""
+    files = sorted(directory.glob("*.yaml"))
+    if not files:
+        err.print(f"no case files in {directory}")
+        raise typer.Exit(2)
+    width = max(len(f.stem) for f in files)
+    for f in files:
+        try:
+            loaded = load_case(f)
+            line = loaded.case.description
+        except CaseError as exc:
+            line = f"INVALID: {str(exc).splitlines()[0]}"
+        sys.stdout.write(f"{f.stem:<{width}}  {line}\n")
+
+
+if __name__ == "__main__":   # pragma: no cover
+    app()

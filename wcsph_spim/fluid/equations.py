@@ -1,0 +1,227 @@
+"""WCSPH rate equations as numba gathers (NUMERICS.md section 1).
+
+Particles 0 .. n_fluid-1 are fluid; n_fluid .. n-1 are dummy (wall or body) particles whose
+`group` says which wall or body they belong to. Every kernel loops over the particles it writes
+(`prange`), visits neighbours through the cell list and writes only its own entries, so the
+results do not depend on the number of threads. One rate evaluation is three passes:
+
+1. `fluid_pressure`: equation of state and free-surface flag for the fluid (no neighbours);
+2. `dummy_pressure`: Adami et al. (2012) pressure and density of the dummy particles;
+3. `fluid_rates`: continuity with delta-SPH, momentum with artificial viscosity, and the
+   pairwise force of every wall or body group on each fluid particle, and the kernel sum.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import wendland_dwdr, wendland_w
+
+
+@njit(cache=True, parallel=True)
+def fluid_pressure(n_fluid, rho, kernel_sum, c0, rho0, surface_threshold, p, free_surface):
+    """p = c0^2 (rho - rho0) (paper eq. 3); p = 0 on the free surface (paper 1.1.2), where the
+    kernel sum sum_b V_b W_ab (fluid and dummy, self included) is below the threshold. The kernel
+    sum comes from the previous evaluation's `fluid_rates` (half a step old), which saves a pass."""
+    for a in prange(n_fluid):
+        on_surface = surface_threshold > 0.0 and kernel_sum[a] < surface_threshold
+        free_surface[a] = on_surface
+        p[a] = 0.0 if on_surface else c0 * c0 * (rho[a] - rho0)
+
+
+@njit(cache=True, parallel=True)
+def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_ay,
+                   x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index):
+    """Adami, Hu & Adams (2012) eq. 27: p_w = [sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W] / sum_f W,
+    and rho_w = rho0 + p_w / c0^2 from the inverse equation of state."""
+    n = x.size
+    r2max = 4.0 * h * h
+    for w in prange(n_fluid, n):
+        sw = 0.0
+        sp = 0.0
+        srx = 0.0
+        sry = 0.0
+        c = cell_of[w]
+        if c >= 0:
+            cx = c % ncx
+            cy = c // ncx
+            for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                row = yy * ncx
+                for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+                    f = sorted_index[k]
+                    if f >= n_fluid:
+                        continue
+                    dx = x[w] - x[f]
+                    dy = y[w] - y[f]
+                    r2 = dx * dx + dy * dy
+                    if r2 < r2max:
+                        wk = wendland_w(np.sqrt(r2), h)
+                        sw += wk
+                        sp += p[f] * wk
+                        srx += rho[f] * dx * wk
+                        sry += rho[f] * dy * wk
+        i = w - n_fluid
+        pw = 0.0
+        if sw > 0.0:
+            pw = (sp + (gx - dummy_ax[i]) * srx + (gy - dummy_ay[i]) * sry) / sw
+        p[w] = pw
+        rho[w] = rho0 + pw / (c0 * c0)
+
+
+@njit(cache=True, parallel=True)
+def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
+                hydrostatic_correction, gx, gy,
+                x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index,
+                ax, ay, drho, group_accel, kernel_sum):
+    """Rates of the fluid particles.
+
+    Continuity (paper eq. 2) + delta-SPH (Molteni & Colagrossi 2009, with the hydrostatic
+    correction of Fourtakas et al. 2019): D_a = delta h c0 sum_b psi_ab . grad_a W_ab V_b with
+    psi_ab = 2 (rho_a - rho_b + rho_ab^H) r_ab / (r^2 + 0.01 h^2), rho_ab^H = -rho0 g.r_ab / c0^2.
+    (NUMERICS.md writes rho_b - rho_a; with r_ab = r_a - r_b that lowers rho_a where neighbours are
+    denser, so the sign here is the one that diffuses; tests/fluid/test_density_diffusion.py.)
+    Momentum (paper eq. 1) with Monaghan (1992) viscosity
+    Pi_ab = -alpha h c0 (v_ab . r_ab) / (rhobar_ab (r^2 + 0.01 h^2)) for v_ab . r_ab < 0.
+    group_accel[a, g, :] is the part of dv_a/dt due to dummy group g (wall or body): the force the
+    fluid exerts on that group is -sum_a m_a group_accel[a, g, :].
+    kernel_sum[a] = sum_b V_b W_ab (self included), for the next free-surface detection.
+    """
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    n_groups = group_accel.shape[1]
+    diffusion = delta * h * c0
+    w0 = wendland_w(0.0, h)
+    for a in prange(n_fluid):
+        for g in range(n_groups):
+            group_accel[a, g, 0] = 0.0
+            group_accel[a, g, 1] = 0.0
+        acc_x = 0.0
+        acc_y = 0.0
+        d_rho = 0.0
+        rho_a = rho[a]
+        k_sum = w0 * mass[a] / rho_a
+        p_rho2_a = p[a] / (rho_a * rho_a)
+        c = cell_of[a]
+        cx = c % ncx
+        cy = c // ncx
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            row = yy * ncx
+            for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+                b = sorted_index[k]
+                if b == a:
+                    continue
+                dx = x[a] - x[b]
+                dy = y[a] - y[b]
+                r2 = dx * dx + dy * dy
+                if r2 >= r2max or r2 == 0.0:
+                    continue
+                r = np.sqrt(r2)
+                dwdr = wendland_dwdr(r, h)
+                k_sum += mass[b] / rho[b] * wendland_w(r, h)
+                gwx = dwdr * dx / r
+                gwy = dwdr * dy / r
+                dvx = vx[a] - vx[b]
+                dvy = vy[a] - vy[b]
+                rho_b = rho[b]
+                m_b = mass[b]
+                # continuity
+                d_rho += m_b * (dvx * gwx + dvy * gwy)
+                if diffusion > 0.0 and b < n_fluid:
+                    diff = rho_a - rho_b
+                    if hydrostatic_correction:
+                        diff -= rho0 * (gx * dx + gy * dy) / (c0 * c0)
+                    d_rho += diffusion * 2.0 * diff * (dx * gwx + dy * gwy) / (r2 + eps) * m_b / rho_b
+                # momentum
+                coeff = p_rho2_a + p[b] / (rho_b * rho_b)
+                v_dot_r = dvx * dx + dvy * dy
+                if v_dot_r < 0.0:
+                    coeff += -alpha * h * c0 * v_dot_r / (0.5 * (rho_a + rho_b) * (r2 + eps))
+                fx = -m_b * coeff * gwx
+                fy = -m_b * coeff * gwy
+                acc_x += fx
+                acc_y += fy
+                if b >= n_fluid:
+                    g = group[b]
+                    group_accel[a, g, 0] += fx
+                    group_accel[a, g, 1] += fy
+        ax[a] = acc_x + gx
+        ay[a] = acc_y + gy
+        drho[a] = d_rho
+        kernel_sum[a] = k_sum
+
+
+@njit(cache=True, parallel=True)
+def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h,
+                           x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out):
+    """Probe pressure: sum_f p_f W / sum_f W over the fluid around each point (NUMERICS.md 4);
+    NaN where no fluid particle is within the kernel support."""
+    r2max = 4.0 * h * h
+    for i in prange(px.size):
+        cx = int(np.floor((px[i] - x0) * inv_cell))
+        cy = int(np.floor((py[i] - y0) * inv_cell))
+        sw = 0.0
+        sp = 0.0
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            row = yy * ncx
+            for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+                f = sorted_index[k]
+                if f >= n_fluid:
+                    continue
+                dx = px[i] - x[f]
+                dy = py[i] - y[f]
+                r2 = dx * dx + dy * dy
+                if r2 < r2max:
+                    wk = wendland_w(np.sqrt(r2), h)
+                    sw += wk
+                    sp += p[f] * wk
+        out[i] = sp / sw if sw > 0.0 else np.nan
+
+
+@njit(cache=True, parallel=True)
+def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, vx, vy, rho):
+    """phi = phi^n + dt F, with the position rate the velocity held in (vx, vy) on entry.
+
+    Predictor (dt/2, rates at n) and final update (dt, rates at n+1/2) of the Monaghan (1989)
+    predictor-corrector: phi^{n+1} = 2 phi^{n+1/2} - phi^n = phi^n + dt F(phi^{n+1/2}).
+    """
+    for i in prange(n_fluid):
+        x[i] = x_n[i] + dt * vx[i]
+        y[i] = y_n[i] + dt * vy[i]
+        vx[i] = vx_n[i] + dt * ax[i]
+        vy[i] = vy_n[i] + dt * ay[i]
+        rho[i] = rho_n[i] + dt * drho[i]
+
+
+@njit(cache=True)
+def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0):
+    """Largest speed, acceleration, |rho - rho0|/rho0, and whether any value is not finite."""
+    v2 = 0.0
+    a2 = 0.0
+    dev = 0.0
+    bad = -1
+    for i in range(n_fluid):
+        s = vx[i] * vx[i] + vy[i] * vy[i]
+        q = ax[i] * ax[i] + ay[i] * ay[i]
+        d = abs(rho[i] - rho0) / rho0
+        if not (np.isfinite(s) and np.isfinite(q) and np.isfinite(d)):
+            if bad < 0:
+                bad = i
+            continue
+        v2 = max(v2, s)
+        a2 = max(a2, q)
+        dev = max(dev, d)
+    return np.sqrt(v2), np.sqrt(a2), dev, bad
+
+
+@njit(cache=True)
+def count_inside_boxes(n_fluid, x, y, boxes):
+    """Fluid particles strictly inside any solid box (x_min, x_max, y_min, y_max): penetrations."""
+    count = 0
+    first = -1
+    for i in range(n_fluid):
+        for k in range(boxes.shape[0]):
+            if boxes[k, 0] < x[i] < boxes[k, 1] and boxes[k, 2] < y[i] < boxes[k, 3]:
+                count += 1
+                if first < 0:
+                    first = i
+                break
+    return count, first

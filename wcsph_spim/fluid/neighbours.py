@@ -1,0 +1,118 @@
+"""Cell-linked list with cell size 2h (the kernel support), built by a counting sort.
+
+`CellGrid` holds the fixed grid geometry and the reusable index arrays, so rebuilding the list
+every rate evaluation allocates nothing. Kernels visit the 3 x 3 cells around a particle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def build_cell_list(x, y, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, cell_fill, sorted_index):
+    """Counting sort of particles into cells; returns how many particles lie outside the grid."""
+    n = x.size
+    ncell = ncx * ncy
+    for c in range(ncell + 1):
+        cell_start[c] = 0
+    outside = 0
+    for i in range(n):
+        cx = int(np.floor((x[i] - x0) * inv_cell))
+        cy = int(np.floor((y[i] - y0) * inv_cell))
+        if cx < 0 or cy < 0 or cx >= ncx or cy >= ncy or not (np.isfinite(x[i]) and np.isfinite(y[i])):
+            cell_of[i] = -1
+            outside += 1
+            continue
+        c = cy * ncx + cx
+        cell_of[i] = c
+        cell_start[c + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    for c in range(ncell):
+        cell_fill[c] = cell_start[c]
+    for i in range(n):
+        c = cell_of[i]
+        if c >= 0:
+            sorted_index[cell_fill[c]] = i
+            cell_fill[c] += 1
+    return outside
+
+
+@njit(cache=True)
+def count_pairs_within(x, y, radius, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
+    """All ordered pairs (i, j), i != j, closer than `radius`, found through the cell list.
+
+    With out_i.size == 0 only counts; used by tests and diagnostics, not by the solver.
+    """
+    n = x.size
+    r2max = radius * radius
+    k = 0
+    for i in range(n):
+        c = cell_of[i]
+        if c < 0:
+            continue
+        cx = c % ncx
+        cy = c // ncx
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                cc = yy * ncx + xx
+                for s in range(cell_start[cc], cell_start[cc + 1]):
+                    j = sorted_index[s]
+                    if j == i:
+                        continue
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    if dx * dx + dy * dy < r2max:
+                        if out_i.size > 0:
+                            out_i[k] = i
+                            out_j[k] = j
+                        k += 1
+    return k
+
+
+@dataclass
+class CellGrid:
+    """A fixed grid of square cells covering the domain, and the arrays of its linked list."""
+
+    x0: float
+    y0: float
+    cell_size: float
+    ncx: int
+    ncy: int
+    cell_of: np.ndarray
+    cell_start: np.ndarray
+    cell_fill: np.ndarray
+    sorted_index: np.ndarray
+
+    @classmethod
+    def covering(cls, x_min: float, x_max: float, y_min: float, y_max: float, cell_size: float,
+                 n_particles: int) -> "CellGrid":
+        ncx = max(1, int(np.ceil((x_max - x_min) / cell_size)))
+        ncy = max(1, int(np.ceil((y_max - y_min) / cell_size)))
+        return cls(x0=x_min, y0=y_min, cell_size=cell_size, ncx=ncx, ncy=ncy,
+                   cell_of=np.empty(n_particles, np.int64),
+                   cell_start=np.empty(ncx * ncy + 1, np.int64),
+                   cell_fill=np.empty(ncx * ncy, np.int64),
+                   sorted_index=np.empty(n_particles, np.int64))
+
+    @property
+    def x_max(self) -> float:
+        return self.x0 + self.ncx * self.cell_size
+
+    @property
+    def y_max(self) -> float:
+        return self.y0 + self.ncy * self.cell_size
+
+    def build(self, x: np.ndarray, y: np.ndarray) -> int:
+        """Sort particles into cells; returns the number outside the grid."""
+        return build_cell_list(x, y, self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy,
+                               self.cell_of, self.cell_start, self.cell_fill, self.sorted_index)
+
+    def args(self):
+        """The grid as the positional arguments every neighbour kernel takes."""
+        return (self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy,
+                self.cell_of, self.cell_start, self.sorted_index)

@@ -1,0 +1,106 @@
+"""The WCSPH fluid: rate evaluation, stable time step and the predictor-corrector step.
+
+Python orchestrates here; every loop over particles is a numba kernel from `equations`.
+All arrays are allocated once, at construction.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..scene import FluidParameters
+from ..state import FluidRates, ParticleState
+from . import equations as eq
+from .neighbours import CellGrid
+
+
+class SimulationError(RuntimeError):
+    """A run that cannot go on; the message names the cause, time, step and particle."""
+
+    def __init__(self, cause: str, message: str):
+        super().__init__(message)
+        self.cause = cause
+
+
+class FluidSolver:
+    def __init__(self, params: FluidParameters, state: ParticleState, n_groups: int,
+                 domain: tuple[float, float, float, float], solid_boxes: np.ndarray):
+        self.params = params
+        self.state = state
+        self.rates = FluidRates.allocate(state.n_fluid, n_groups)
+        self.grid = CellGrid.covering(*domain, cell_size=2.0 * params.h, n_particles=state.n)
+        self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
+        nf = state.n_fluid
+        self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
+        self.evaluations = 0
+        self._kernel_sum_ready = False
+
+    # -- one rate evaluation: three gather passes ------------------------------------------
+    def evaluate(self) -> None:
+        s, r, p = self.state, self.rates, self.params
+        outside = self.grid.build(s.x, s.y)
+        if outside:
+            first = int(np.flatnonzero(self.grid.cell_of < 0)[0])
+            kind = "fluid" if first < s.n_fluid else "dummy"
+            raise SimulationError(
+                "particle_left_domain",
+                f"{outside} particle(s) left the domain; first: {kind} particle {first} at "
+                f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
+        grid = self.grid.args()
+        for _ in range(1 if self._kernel_sum_ready else 2):   # first call: rates once for kernel sums
+            eq.fluid_pressure(s.n_fluid, s.rho, r.kernel_sum, p.c0, p.rho0, p.surface_threshold,
+                              s.p, r.free_surface)
+            eq.dummy_pressure(s.n_fluid, s.x, s.y, s.rho, s.p, p.h, p.c0, p.rho0, p.gx, p.gy,
+                              s.dummy_ax, s.dummy_ay, *grid)
+            eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, p.h, p.c0, p.rho0,
+                           p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy, *grid,
+                           r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum)
+            self._kernel_sum_ready = True
+        self.evaluations += 1
+
+    def extremes(self) -> tuple[float, float, float, int]:
+        s, r = self.state, self.rates
+        return eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0)
+
+    def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
+        """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|)."""
+        vmax, amax, _, _ = self.extremes()
+        p = self.params
+        dt = cfl * p.h / (p.c0 + max(vmax, extra_speed))
+        if amax > 0.0:
+            dt = min(dt, 0.25 * np.sqrt(p.h / amax))
+        return dt
+
+    # -- Monaghan (1989) predictor-corrector -----------------------------------------------
+    def save_level_n(self) -> None:
+        s, nf = self.state, self.state.n_fluid
+        for name, arr in self._saved.items():
+            np.copyto(arr, getattr(s, name)[:nf])
+
+    def update_from_level_n(self, dt: float) -> None:
+        s, r, n = self.state, self.rates, self._saved
+        eq.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
+                        s.x, s.y, s.vx, s.vy, s.rho)
+
+    def group_forces(self) -> np.ndarray:
+        """(n_groups, 2) force [N/m] that the fluid exerts on each dummy group, as the exact
+        reaction of the pairwise forces the group exerts on the fluid."""
+        nf = self.state.n_fluid
+        return -np.einsum("a,agk->gk", self.state.mass[:nf], self.rates.group_accel)
+
+    def sort_fluid_by_cell(self) -> None:
+        """Cell-order the fluid particles so neighbours sit close in memory."""
+        s = self.state
+        self.grid.build(s.x, s.y)
+        order = np.argsort(self.grid.cell_of[: s.n_fluid], kind="stable")
+        s.permute_fluid(order)
+        self.rates.kernel_sum[:] = self.rates.kernel_sum[order]
+
+    def penetrations(self) -> tuple[int, int]:
+        s = self.state
+        return eq.count_inside_boxes(s.n_fluid, s.x, s.y, self.solid_boxes)
+
+    def probe_pressure(self, px: np.ndarray, py: np.ndarray, out: np.ndarray) -> None:
+        """Shepard fluid pressure at points; the cell list must be current (after evaluate)."""
+        s = self.state
+        eq.shepard_fluid_pressure(px, py, s.n_fluid, s.x, s.y, s.p, self.params.h, *self.grid.args(), out)

@@ -1,0 +1,1 @@
+"""Run outputs: particle fields (XDMF + HDF5), probe CSV, run summary (JSON)."""

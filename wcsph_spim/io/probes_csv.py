@@ -1,0 +1,38 @@
+"""Probe histories as CSV: `time_s` then `<probe>_<quantity>_<unit>` columns, one row a sample,
+flushed row by row so an interrupted run keeps every sample it took."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+class ProbeCSV:
+    def __init__(self, path: Path):
+        self.path = path
+        self._fh = None
+        self.rows = 0
+
+    def start(self, columns: list[str]) -> None:
+        self._fh = open(self.path, "w", encoding="utf-8", newline="")
+        self._fh.write(",".join(columns) + "\n")
+        self._fh.flush()
+
+    def write(self, row: list[float]) -> None:
+        self._fh.write(",".join(f"{v:.10g}" for v in row) + "\n")
+        self._fh.flush()
+        self.rows += 1
+
+    def close(self) -> None:
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+
+def read_probe_csv(path: Path):
+    """Probe CSV -> dict column -> numpy array."""
+    import numpy as np
+
+    with open(path, encoding="utf-8") as fh:
+        header = fh.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(header)}

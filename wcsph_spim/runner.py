@@ -1,0 +1,132 @@
+"""One driver for every case: case -> scene -> state -> time loop -> outputs.
+
+`run_case` writes into the run directory: case.yaml (resolved), probes.csv, fields.xdmf/.h5 and
+summary.json. A run that a guard stops still flushes its outputs, writes the offending state as
+a last frame and records status and cause in the summary.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from . import __version__
+from .analysis.reference import compare, load_curve
+from .case.loader import LoadedCase, resolved_yaml
+from .fluid.solver import FluidSolver, SimulationError
+from .io.atomic import write_text_atomic
+from .io.fields import ParticleFieldWriter
+from .io.probes_csv import ProbeCSV, read_probe_csv
+from .observers import FieldRecorder, ProbeRecorder, build_probes
+from .scene import build_scene
+from .timeloop import TimeLoop
+
+
+@dataclass
+class RunResult:
+    summary: dict
+    out_dir: Path
+
+    @property
+    def completed(self) -> bool:
+        return self.summary["status"] == "completed"
+
+
+def reference_errors(loaded: LoadedCase, probes_csv: Path) -> list[dict]:
+    case = loaded.case
+    if not case.references:
+        return []
+    history = read_probe_csv(probes_csv)
+    out = []
+    for ref in case.references:
+        curve = load_curve(loaded.directory / ref.file, ref.label, ref.time_column, ref.value_column,
+                           ref.time_scale_s, ref.value_scale)
+        if ref.window_s is not None:
+            curve = curve.window(*ref.window_s)
+        result = compare(history["time_s"], history[ref.column], curve)
+        out.append({"column": ref.column, **result})
+    return out
+
+
+def run_case(loaded: LoadedCase, out_dir: Path,
+             progress: Callable[[float, int], None] | None = None) -> RunResult:
+    case = loaded.case
+    started = time.time()
+    scene = build_scene(case)
+    solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes)
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
+    for stale in ("summary.json", "fields.xdmf", "fields.h5", "probes.csv"):
+        (out_dir / stale).unlink(missing_ok=True)
+
+    csv = ProbeCSV(out_dir / "probes.csv")
+    observers = [ProbeRecorder(build_probes(case), csv)]
+    field_writer = None
+    if case.output.field_interval_s is not None:
+        field_writer = ParticleFieldWriter(out_dir)
+        observers.append(FieldRecorder(field_writer, case.output.field_interval_s))
+
+    loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
+                    fixed_dt_s=case.time.fixed_dt_s, sample_interval_s=case.output.probe_interval_s,
+                    observers=observers, reorder_interval_steps=case.time.reorder_interval_steps,
+                    progress=progress)
+    status, cause, message = "completed", None, None
+    try:
+        loop.run()
+    except SimulationError as exc:
+        status, cause, message = "failed", exc.cause, str(exc)
+        if field_writer is not None:
+            field_writer.write_frame(loop.t_s, solver.state)
+    finally:
+        csv.close()
+
+    stats = loop.stats
+    state = solver.state
+    summary = {
+        "case": case.name,
+        "case_file": str(loaded.path),
+        "case_sha256": loaded.sha256,
+        "overrides": list(loaded.overrides),
+        "package_version": __version__,
+        "python": platform.python_version(),
+        "status": status,
+        "cause": cause,
+        "message": message,
+        "started_unix_s": started,
+        "wall_time_s": stats.wall_time_s,
+        "simulated_time_s": stats.t_s,
+        "steps": stats.steps,
+        "rhs_evaluations": solver.evaluations,
+        "particles": {"fluid": state.n_fluid, "dummy": state.n_dummy, "total": state.n},
+        "dx_m": scene.params.dx,
+        "h_m": scene.params.h,
+        "dt_min_s": stats.dt_min_s if stats.steps else None,
+        "dt_max_s": stats.dt_max_s if stats.steps else None,
+        "max_density_deviation": stats.max_density_deviation,
+        "wall_penetrations": stats.max_penetrations,
+        "particle_steps_per_s": state.n_fluid * stats.steps / stats.wall_time_s if stats.wall_time_s > 0 else None,
+        "particle_rhs_evaluations_per_s": (state.n_fluid * solver.evaluations / stats.wall_time_s
+                                           if stats.wall_time_s > 0 else None),
+        "warnings": list(loaded.warnings),
+        "errors": reference_errors(loaded, out_dir / "probes.csv") if csv.rows > 1 else [],
+    }
+    write_text_atomic(out_dir / "summary.json", json.dumps(_finite(summary), indent=2) + "\n")
+    return RunResult(summary=summary, out_dir=out_dir)
+
+
+def _finite(obj):
+    """JSON has no NaN or inf: write them as null."""
+    if isinstance(obj, float):
+        return obj if np.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
