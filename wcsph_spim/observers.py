@@ -70,20 +70,22 @@ def build_probes(case: Case) -> list:
 
 
 class ProbeRecorder:
-    """Samples every probe and hands the row to a sink (the CSV writer)."""
+    """Samples every probe and hands the row, in the case's probe order, to a sink (the CSV)."""
 
-    def __init__(self, probes: list, sink, time_offset_s: float = 0.0):
+    def __init__(self, probes: list, sink, column_order: list[str], time_offset_s: float = 0.0):
         self.probes = probes
         self.sink = sink
         self.time_offset_s = time_offset_s
-        self.columns = ["time_s"] + [c for p in probes for c in p.columns]
+        produced = [c for p in probes for c in p.columns]
+        self._order = [produced.index(c) for c in column_order]
+        self.columns = ["time_s"] + column_order
         sink.start(self.columns)
 
     def sample(self, t_s: float, loop) -> None:
-        row = [t_s - self.time_offset_s]
+        values = []
         for probe in self.probes:
-            row.extend(probe.measure(loop.solver))
-        self.sink.write(row)
+            values.extend(probe.measure(loop.solver))
+        self.sink.write([t_s - self.time_offset_s] + [values[i] for i in self._order])
 
 
 class FieldRecorder:

@@ -67,7 +67,7 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         (out_dir / stale).unlink(missing_ok=True)
 
     csv = ProbeCSV(out_dir / "probes.csv")
-    observers = [ProbeRecorder(build_probes(case), csv)]
+    observers = [ProbeRecorder(build_probes(case), csv, [p.column for p in case.probes])]
     field_writer = None
     if case.output.field_interval_s is not None:
         field_writer = ParticleFieldWriter(out_dir)
