@@ -74,12 +74,19 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
         def progress(t_s: float, step: int) -> None:
             bar.update(task, completed=t_s, t_ms=t_s * 1e3, step=step)
 
-        result = run_case(loaded, target, progress=progress)
+        try:
+            result = run_case(loaded, target, progress=progress)
+        except CaseError as exc:
+            err.print(f"[red]error:[/red] {exc}", highlight=False, soft_wrap=True)
+            raise typer.Exit(2)
     s = result.summary
-    err.print(f"{s['status']}: {s['steps']} steps, {s['simulated_time_s']:.6g} s simulated in "
-              f"{s['wall_time_s']:.1f} s wall; {s['particles']['fluid']} fluid + {s['particles']['dummy']} dummy "
-              f"particles; max |rho-rho0|/rho0 = {s['max_density_deviation']:.3g}; output in {target}",
-              highlight=False)
+    parts = [f"{s['steps']} steps, {s['simulated_time_s']:.6g} s simulated in {s['wall_time_s']:.1f} s wall"]
+    if "particles" in s:
+        parts.append(f"{s['particles']['fluid']} fluid + {s['particles']['dummy']} dummy particles, "
+                     f"max |rho-rho0|/rho0 = {s['max_density_deviation']:.3g}")
+    for solid in s.get("solids", []):
+        parts.append(f"solid {solid['name']}: {solid['nodes']} nodes, <= {solid['max_substeps_per_step']} substeps")
+    err.print(f"{s['status']}: " + "; ".join(parts) + f"; output in {target}", highlight=False)
     for e in s["errors"]:
         err.print(f"  {e['column']} vs {e['reference']}: relative L2 = {e['relative_l2']:.3g}", highlight=False)
     if not result.completed:

@@ -10,8 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .case.schema import Case, FrontProbe, KineticEnergyProbe, PressureProbe
+from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, FluidMomentumProbe, FrontProbe,
+                          ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, TankForceProbe)
 from .fluid.solver import FluidSolver
+from .scene import Scene
 
 
 @dataclass
@@ -25,7 +27,7 @@ class PointPressureProbes:
     def __post_init__(self) -> None:
         self._out = np.empty(self.x_m.size)
 
-    def measure(self, solver: FluidSolver) -> list[float]:
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         solver.probe_pressure(self.x_m, self.y_m, self._out)
         return self._out.tolist()
 
@@ -37,7 +39,7 @@ class FrontPositionProbe:
 
     columns: list[str]
 
-    def measure(self, solver: FluidSolver) -> list[float]:
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
         return [float(s.x[: s.n_fluid].max()) + 0.5 * solver.params.dx]
 
@@ -48,24 +50,143 @@ class KineticEnergyProbeValue:
 
     columns: list[str]
 
-    def measure(self, solver: FluidSolver) -> list[float]:
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
         nf = s.n_fluid
         return [0.5 * float(np.dot(s.mass[:nf], s.vx[:nf] ** 2 + s.vy[:nf] ** 2))]
 
 
-def build_probes(case: Case) -> list:
+@dataclass
+class FluidMomentumValue:
+    """Momentum of the fluid, sum_a m_a v_a [kg m/s per m]."""
+
+    columns: list[str]
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        s = solver.state
+        nf = s.n_fluid
+        return [float(np.dot(s.mass[:nf], s.vx[:nf])), float(np.dot(s.mass[:nf], s.vy[:nf]))]
+
+
+@dataclass
+class GroupForceValue:
+    """Force the fluid exerts on one dummy group (tank walls or a body) [N/m]."""
+
+    columns: list[str]
+    group: int
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        return solver.group_forces()[self.group].tolist()
+
+
+@dataclass
+class ImpulseValue:
+    """Impulse of the fluid force on one group since the start [N s/m] (the loop accumulates it)."""
+
+    columns: list[str]
+    group: int
+
+    def measure(self, solver: FluidSolver, loop) -> list[float]:
+        return loop.group_impulse[self.group].tolist()
+
+
+@dataclass
+class BodyMotionValue:
+    """Fluid force on a body (x, y up) [N/m], vertical velocity [m/s], keel depth [m]."""
+
+    columns: list[str]
+    body: object
+    still_water_level_m: float
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        fx, fy = solver.group_forces()[self.body.group]
+        return [float(fx), float(fy), float(self.body.motion.now.vy), self.body.keel_depth(self.still_water_level_m)]
+
+
+@dataclass
+class BodyPressureProbes:
+    """Shepard fluid pressure at points fixed on a body, moving with it [Pa]."""
+
+    columns: list[str]
+    body: object
+    local_x_m: np.ndarray
+    local_y_m: np.ndarray
+
+    def __post_init__(self) -> None:
+        self._out = np.empty(self.local_x_m.size)
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        k = self.body.motion.now
+        solver.probe_pressure(self.local_x_m + k.x, self.local_y_m + k.y, self._out)
+        return self._out.tolist()
+
+
+@dataclass
+class DeflectionValue:
+    """Displacement of a solid point, relative to the carrier, along a direction [m]."""
+
+    columns: list[str]
+    body: object
+    nodes: np.ndarray
+    weights: np.ndarray
+    direction: np.ndarray
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        s = self.body.solver
+        relative = s.u[self.nodes] - s.carrier_displacement(s.t)
+        return [float(self.weights @ relative @ self.direction)]
+
+
+@dataclass
+class SolidEnergyValue:
+    columns: list[str]
+    body: object
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        s = self.body.solver
+        return [s.kinetic_energy, s.strain_energy, s.external_work]
+
+
+def build_probes(scene: Scene) -> list:
+    """Only the probes the case declares; pressure points are batched into one kernel call."""
+    case = scene.case
+    bodies = {b.name: b for b in scene.bodies}
+    solids = {s.name: s for s in scene.solids}
     probes: list = []
     pressure = [p for p in case.probes if isinstance(p, PressureProbe)]
     if pressure:
         probes.append(PointPressureProbes(columns=[p.column for p in pressure],
                                           x_m=np.array([p.x_m for p in pressure]),
                                           y_m=np.array([p.y_m for p in pressure])))
+    for name, body in bodies.items():
+        on_body = [p for p in case.probes if isinstance(p, BodyPressureProbe) and p.body == name]
+        if on_body:
+            probes.append(BodyPressureProbes(columns=[p.column for p in on_body], body=body,
+                                             local_x_m=np.array([p.x_m for p in on_body]),
+                                             local_y_m=np.array([p.y_m for p in on_body])))
     for p in case.probes:
         if isinstance(p, FrontProbe):
-            probes.append(FrontPositionProbe(columns=[p.column]))
+            probes.append(FrontPositionProbe(columns=p.columns))
         elif isinstance(p, KineticEnergyProbe):
-            probes.append(KineticEnergyProbeValue(columns=[p.column]))
+            probes.append(KineticEnergyProbeValue(columns=p.columns))
+        elif isinstance(p, FluidMomentumProbe):
+            probes.append(FluidMomentumValue(columns=p.columns))
+        elif isinstance(p, TankForceProbe):
+            probes.append(GroupForceValue(columns=p.columns, group=0))
+        elif isinstance(p, ImpulseProbe):
+            group = 0 if p.target == "tank" else bodies[p.target].group
+            probes.append(ImpulseValue(columns=p.columns, group=group))
+        elif isinstance(p, BodyMotionProbe):
+            probes.append(BodyMotionValue(columns=p.columns, body=bodies[p.body],
+                                          still_water_level_m=case.still_water_level_m))
+        elif isinstance(p, DeflectionProbe):
+            body = solids[p.solid]
+            nodes, weights = body.locate(p.x_m, p.y_m)
+            direction = np.asarray(p.direction, dtype=np.float64)
+            probes.append(DeflectionValue(columns=p.columns, body=body, nodes=nodes, weights=weights,
+                                          direction=direction / np.linalg.norm(direction)))
+        elif isinstance(p, SolidEnergyProbe):
+            probes.append(SolidEnergyValue(columns=p.columns, body=solids[p.solid]))
     return probes
 
 
@@ -84,22 +205,23 @@ class ProbeRecorder:
     def sample(self, t_s: float, loop) -> None:
         values = []
         for probe in self.probes:
-            values.extend(probe.measure(loop.solver))
+            values.extend(probe.measure(loop.solver, loop))
         self.sink.write([t_s - self.time_offset_s] + [values[i] for i in self._order])
 
 
 class FieldRecorder:
-    """Writes a particle frame every `interval_s` of simulated time."""
+    """Writes a frame every `interval_s` of simulated time; `frame(loop)` picks what to write."""
 
-    def __init__(self, writer, interval_s: float, time_offset_s: float = 0.0):
+    def __init__(self, writer, interval_s: float, time_offset_s: float = 0.0, frame=None):
         self.writer = writer
+        self.frame = frame or (lambda loop: loop.solver.state)
         self.interval_s = interval_s
         self.time_offset_s = time_offset_s
         self._next = 0.0
 
     def sample(self, t_s: float, loop) -> None:
         if t_s >= self._next - 1e-12 * max(1.0, t_s):
-            self.writer.write_frame(t_s - self.time_offset_s, loop.solver.state)
+            self.writer.write_frame(t_s - self.time_offset_s, self.frame(loop))
             self._next += self.interval_s
             while self._next <= t_s:
                 self._next += self.interval_s

@@ -18,11 +18,13 @@ import numpy as np
 
 from . import __version__
 from .analysis.reference import compare, load_curve
-from .case.loader import LoadedCase, resolved_yaml
+from .case.loader import CaseError, LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver, SimulationError
 from .io.atomic import write_text_atomic
 from .io.fields import ParticleFieldWriter
 from .io.probes_csv import ProbeCSV, read_probe_csv
+from .io.solid_fields import SolidFieldWriter
+from .solid.mesh import MeshError
 from .observers import FieldRecorder, ProbeRecorder, build_probes
 from .scene import build_scene
 from .timeloop import TimeLoop
@@ -54,41 +56,84 @@ def reference_errors(loaded: LoadedCase, probes_csv: Path) -> list[dict]:
     return out
 
 
+def fluid_summary(scene, solver: FluidSolver, stats) -> dict:
+    state = solver.state
+    wall = stats.wall_time_s
+    return {
+        "particles": {"fluid": state.n_fluid, "dummy": state.n_dummy, "total": state.n,
+                      **{f"body_{b.name}": b.stop - b.start for b in scene.bodies}},
+        "first_contact_s": scene.first_contact_s,
+        "fluid_mass_kg_per_m": float(state.mass[: state.n_fluid].sum()),
+        "dx_m": scene.params.dx,
+        "h_m": scene.params.h,
+        "max_density_deviation": stats.max_density_deviation,
+        "max_density_deviation_with_free_surface": stats.max_density_deviation_all,
+        "wall_penetrations": stats.max_penetrations,
+        "particle_steps_per_s": state.n_fluid * stats.steps / wall if wall > 0 else None,
+        "particle_rhs_evaluations_per_s": state.n_fluid * solver.evaluations / wall if wall > 0 else None,
+    }
+
+
+def solid_summary(body, stats) -> dict:
+    s = body.solver
+    return {"name": body.name, "nodes": len(body.mesh.nodes), "triangles": len(body.mesh.triangles),
+            "smoothing_domains": len(s.domains.areas), "critical_dt_s": s.critical_dt,
+            "stable_dt_s": s.stable_dt, "length_bound_dt_s": s.length_bound_dt(),
+            "max_substeps_per_step": stats.max_solid_substeps, "min_det_F": stats.min_jacobian}
+
+
 def run_case(loaded: LoadedCase, out_dir: Path,
              progress: Callable[[float, int], None] | None = None) -> RunResult:
     case = loaded.case
     started = time.time()
-    scene = build_scene(case)
-    solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes)
+    try:
+        scene = build_scene(case, loaded.directory)
+    except MeshError as exc:
+        raise CaseError(f"{loaded.path}: {exc}") from None
+    solver = None
+    if scene.params is not None:
+        solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes)
+    offset = scene.first_contact_s
 
     out_dir.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
-    for stale in ("summary.json", "fields.xdmf", "fields.h5", "probes.csv"):
+    for stale in ("summary.json", "fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5"):
         (out_dir / stale).unlink(missing_ok=True)
 
     csv = ProbeCSV(out_dir / "probes.csv")
-    observers = [ProbeRecorder(build_probes(case), csv, [p.column for p in case.probes])]
-    field_writer = None
+    observers = [ProbeRecorder(build_probes(scene), csv, [c for p in case.probes for c in p.columns], offset)]
+    field_writer, solid_writers = None, []
     if case.output.field_interval_s is not None:
-        field_writer = ParticleFieldWriter(out_dir)
-        observers.append(FieldRecorder(field_writer, case.output.field_interval_s))
+        if solver is not None:
+            field_writer = ParticleFieldWriter(out_dir)
+            observers.append(FieldRecorder(field_writer, case.output.field_interval_s, offset))
+        for body in scene.solids:
+            stem = "solid" if len(scene.solids) == 1 else f"solid_{body.name}"
+            writer = SolidFieldWriter(out_dir, body.mesh.nodes, body.mesh.triangles, stem)
+            solid_writers.append((writer, body))
+            observers.append(FieldRecorder(writer, case.output.field_interval_s, offset,
+                                           frame=lambda loop, b=body: b.solver))
 
     loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
                     fixed_dt_s=case.time.fixed_dt_s, sample_interval_s=case.output.probe_interval_s,
-                    observers=observers, reorder_interval_steps=case.time.reorder_interval_steps,
-                    progress=progress)
+                    observers=observers, bodies=scene.bodies, solids=scene.solids,
+                    reorder_interval_steps=case.time.reorder_interval_steps,
+                    progress=progress,
+                    track_impulse=any(p.kind == "impulse" for p in case.probes))
     status, cause, message = "completed", None, None
     try:
         loop.run()
     except SimulationError as exc:
         status, cause, message = "failed", exc.cause, str(exc)
         if field_writer is not None:
-            field_writer.write_frame(loop.t_s, solver.state)
+            field_writer.write_frame(loop.t_s - offset, solver.state)
+        for writer, body in solid_writers:
+            writer.write_frame(loop.t_s - offset, body.solver)
     finally:
         csv.close()
 
     stats = loop.stats
-    state = solver.state
+    wall = stats.wall_time_s
     summary = {
         "case": case.name,
         "case_file": str(loaded.path),
@@ -103,17 +148,11 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         "wall_time_s": stats.wall_time_s,
         "simulated_time_s": stats.t_s,
         "steps": stats.steps,
-        "rhs_evaluations": solver.evaluations,
-        "particles": {"fluid": state.n_fluid, "dummy": state.n_dummy, "total": state.n},
-        "dx_m": scene.params.dx,
-        "h_m": scene.params.h,
+        "rhs_evaluations": solver.evaluations if solver is not None else 0,
         "dt_min_s": stats.dt_min_s if stats.steps else None,
         "dt_max_s": stats.dt_max_s if stats.steps else None,
-        "max_density_deviation": stats.max_density_deviation,
-        "wall_penetrations": stats.max_penetrations,
-        "particle_steps_per_s": state.n_fluid * stats.steps / stats.wall_time_s if stats.wall_time_s > 0 else None,
-        "particle_rhs_evaluations_per_s": (state.n_fluid * solver.evaluations / stats.wall_time_s
-                                           if stats.wall_time_s > 0 else None),
+        **(fluid_summary(scene, solver, stats) if solver is not None else {}),
+        **({"solids": [solid_summary(b, stats) for b in scene.solids]} if scene.solids else {}),
         "warnings": list(loaded.warnings),
         "errors": reference_errors(loaded, out_dir / "probes.csv") if csv.rows > 1 else [],
     }

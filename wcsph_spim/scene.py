@@ -7,10 +7,17 @@ the tank becomes layers of dummy particles on the same lattice outside its inner
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from .analysis.reference import read_reference_csv
+from .bodies.geometry import body_fitted_shell, distance_to_boundary, point_in_polygon
+from .bodies.motion import ConstantVelocity, FreeFallHeave, VelocityHistory
+from .bodies.rigid import RigidBody
+from .case.body_schema import Body
 from .case.schema import Case
+from .solid.body import SolidBody
 from .state import ParticleState
 
 
@@ -30,12 +37,17 @@ class FluidParameters:
 
 @dataclass
 class Scene:
+    """What a run needs and nothing more: no fluid parts without water, no mesh without a solid."""
+
     case: Case
-    params: FluidParameters
-    initial: ParticleState
+    params: FluidParameters | None
+    initial: ParticleState | None
     group_names: list[str]
-    solid_boxes: np.ndarray        # (k, 4) regions no fluid may enter: x_min, x_max, y_min, y_max
-    domain: tuple[float, float, float, float]   # x_min, x_max, y_min, y_max a particle may reach
+    solid_boxes: np.ndarray | None     # (k, 4) regions no fluid may enter: x_min, x_max, y_min, y_max
+    domain: tuple[float, float, float, float] | None   # x_min, x_max, y_min, y_max a particle may reach
+    bodies: list[RigidBody]
+    first_contact_s: float             # simulated time at which the first body touches the water
+    solids: list[SolidBody]
 
 
 def lattice(x_min: float, x_max: float, y_min: float, y_max: float, dx: float) -> tuple[np.ndarray, np.ndarray]:
@@ -61,7 +73,28 @@ def tank_dummies(case: Case) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
 
 
-def build_scene(case: Case) -> Scene:
+def build_motion(body: Body, x0: float, y0: float, case: Case, case_dir: Path | None):
+    m = body.motion
+    if m.kind == "free_fall":
+        return FreeFallHeave(x0=x0, y0=y0, vy0=m.initial_velocity_y_m_per_s, mass=m.mass_kg_per_m,
+                             g=case.fluid.gravity_m_per_s2)
+    if m.velocity_m_per_s is not None:
+        return ConstantVelocity(x0=x0, y0=y0, vx=m.velocity_m_per_s[0], vy=m.velocity_m_per_s[1])
+    table = read_reference_csv((case_dir or Path.cwd()) / m.velocity_file)
+    return VelocityHistory(x0=x0, y0=y0, t=table[:, 0], vx_table=table[:, 1], vy_table=table[:, 2])
+
+
+def build_scene(case: Case, case_dir: Path | None = None) -> Scene:
+    solids = [SolidBody.build(spec, case.discretisation.dx_m, case_dir) for spec in case.solids]
+    if case.fluid is None:
+        return Scene(case=case, params=None, initial=None, group_names=[], solid_boxes=None, domain=None,
+                     bodies=[], first_contact_s=0.0, solids=solids)
+    scene = build_fluid_scene(case, case_dir)
+    scene.solids = solids
+    return scene
+
+
+def build_fluid_scene(case: Case, case_dir: Path | None) -> Scene:
     f = case.fluid
     d = case.discretisation
     dx, h = d.dx_m, d.h_m
@@ -82,18 +115,47 @@ def build_scene(case: Case) -> Scene:
         fp.append(rho0 * g * depth)                      # hydrostatic start, p = rho0 g depth
         frho.append(rho0 + rho0 * g * depth / c0 ** 2)   # inverse of p = c0^2 (rho - rho0)
     fx, fy, frho, fp = (np.concatenate(a) for a in (fx, fy, frho, fp))
+
+    # bodies: body-fitted dummy layers (docs/NUMERICS-notes.md); water inside a body, or closer
+    # than dx/2 to its surface, is removed
+    level = case.still_water_level_m
+    body_parts = []
+    for body in case.bodies:
+        verts = np.array(body.body_vertices(), dtype=np.float64)
+        x0, y0 = body.x_m, level + body.start_gap_m - body.lowest_y()
+        world = verts + [x0, y0]
+        lx, ly = body_fitted_shell(verts, dx, d.resolved_wall_layers)
+        keep = ~point_in_polygon(fx, fy, world)
+        keep &= distance_to_boundary(fx, fy, world) >= 0.5 * dx - 1e-9
+        fx, fy, frho, fp = fx[keep], fy[keep], frho[keep], fp[keep]
+        body_parts.append((body, verts, x0, y0, lx, ly))
+
     wx, wy = tank_dummies(case)
-    n_fluid, n_wall = fx.size, wx.size
-    x = np.concatenate([fx, wx])
-    y = np.concatenate([fy, wy])
+    n_fluid = fx.size
+    xs, ys, groups = [fx, wx], [fy, wy], [np.full(n_fluid, -1, np.int32), np.zeros(wx.size, np.int32)]
+    bodies, start = [], n_fluid + wx.size
+    first_contact = 0.0
+    for group, (body, verts, x0, y0, lx, ly) in enumerate(body_parts, start=1):
+        motion = build_motion(body, x0, y0, case, case_dir)
+        bodies.append(RigidBody(name=body.name, group=group, start=start, stop=start + lx.size, local_x=lx,
+                                local_y=ly, vertices=verts, motion=motion, lowest_y_local=body.lowest_y()))
+        xs.append(lx + x0)
+        ys.append(ly + y0)
+        groups.append(np.full(lx.size, group, np.int32))
+        start += lx.size
+        t_contact = motion.first_contact_time(body.start_gap_m, g)
+        first_contact = t_contact if first_contact == 0.0 else min(first_contact, t_contact)
+    x = np.concatenate(xs)
+    y = np.concatenate(ys)
+    n_dummy = x.size - n_fluid
     initial = ParticleState(
         x=x, y=y, vx=np.zeros_like(x), vy=np.zeros_like(x),
-        rho=np.concatenate([frho, np.full(n_wall, rho0)]), p=np.concatenate([fp, np.zeros(n_wall)]),
-        mass=np.full(x.size, rho0 * dx * dx),
-        group=np.concatenate([np.full(n_fluid, -1, np.int32), np.zeros(n_wall, np.int32)]),
-        n_fluid=n_fluid)
+        rho=np.concatenate([frho, np.full(n_dummy, rho0)]), p=np.concatenate([fp, np.zeros(n_dummy)]),
+        mass=np.full(x.size, rho0 * dx * dx), group=np.concatenate(groups), n_fluid=n_fluid)
     # mass from the lattice volume dx^2 and the initial density, so a particle starts at rest
     initial.mass[:n_fluid] = frho * dx * dx
+    for body in bodies:
+        body.place(initial)
 
     t = case.tank
     thick = d.resolved_wall_layers * dx
@@ -107,5 +169,5 @@ def build_scene(case: Case) -> Scene:
     height = t.y_max_m - t.y_min_m
     domain = (t.x_min_m - thick - 2 * h, t.x_max_m + thick + 2 * h,
               t.y_min_m - thick - 2 * h, t.y_max_m + max(height, 1.0))
-    return Scene(case=case, params=params, initial=initial, group_names=["tank"],
-                 solid_boxes=solid_boxes, domain=domain)
+    return Scene(case=case, params=params, initial=initial, group_names=["tank"] + [b.name for b in bodies],
+                 solid_boxes=solid_boxes, domain=domain, bodies=bodies, first_contact_s=first_contact, solids=[])

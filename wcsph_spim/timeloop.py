@@ -1,8 +1,11 @@
 """The one time loop every case runs through.
 
-Each step: evaluate rates at t_n, pick dt (CFL and force criteria, or the case's fixed dt, clipped
-so that sample times are hit exactly), predictor to t_n + dt/2, evaluate, final update to t_n + dt.
-Observers are called at every sample time; guards stop the run with a named cause.
+Each step: evaluate the fluid rates at t_n, pick dt (CFL and force criteria, or the case's fixed
+dt; without fluid, the solids' stable step), reduced so that sample times are hit exactly;
+fluid predictor to t_n + dt/2 with the rigid bodies, evaluate, final update to t_n + dt; then each
+elastic solid advances over dt (sub-cycled at its own stable step). Observers are called at every
+sample time; guards stop the run with a named cause. A scene without fluid, bodies or solids simply
+has none of those parts.
 """
 
 from __future__ import annotations
@@ -11,6 +14,8 @@ import math
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Protocol
+
+import numpy as np
 
 from .fluid.solver import FluidSolver, SimulationError
 
@@ -24,50 +29,118 @@ class LoopStats:
     steps: int = 0
     dt_min_s: float = math.inf
     dt_max_s: float = 0.0
-    max_density_deviation: float = 0.0
+    max_density_deviation: float = 0.0           # off the free surface
+    max_density_deviation_all: float = 0.0       # every fluid particle, spray included
     max_penetrations: int = 0
+    min_jacobian: float = 1.0                    # smallest det F of any solid element
+    max_solid_substeps: int = 0
     wall_time_s: float = 0.0
     t_s: float = 0.0
 
 
 @dataclass
 class TimeLoop:
-    solver: FluidSolver
+    solver: FluidSolver | None
     end_time_s: float
     cfl: float
     fixed_dt_s: float | None
     sample_interval_s: float
     observers: list[Observer] = field(default_factory=list)
+    bodies: list = field(default_factory=list)          # RigidBody; moved at every fluid stage
+    solids: list = field(default_factory=list)          # SolidBody; advanced once a step
     reorder_interval_steps: int = 25
     density_deviation_limit: float = 0.2
     dt_floor_s: float = 1e-12
     progress: Callable[[float, int], None] | None = None
     stats: LoopStats = field(default_factory=LoopStats)
+    track_impulse: bool = False     # accumulate group_impulse (only when a probe asks for it)
+
+    def __post_init__(self) -> None:
+        groups = self.solver.rates.group_accel.shape[1] if self.solver is not None else 0
+        self.group_impulse = np.zeros((groups, 2))
+        self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
 
     @property
     def t_s(self) -> float:
         return self.stats.t_s
 
+    # -- guards ----------------------------------------------------------------------------
     def _guard(self, step: int) -> None:
         t = self.stats.t_s
-        vmax, amax, deviation, bad = self.solver.extremes()
-        s = self.solver.state
-        if bad >= 0:
-            raise SimulationError("non_finite", f"non-finite value at t = {t:.6g} s, step {step}: fluid "
-                                  f"particle {bad} at ({s.x[bad]:.6g}, {s.y[bad]:.6g}) m")
-        self.stats.max_density_deviation = max(self.stats.max_density_deviation, deviation)
-        if deviation > self.density_deviation_limit:
-            raise SimulationError("density_deviation", f"|rho - rho0|/rho0 = {deviation:.3g} exceeds "
-                                  f"{self.density_deviation_limit:g} at t = {t:.6g} s, step {step}")
-
-    def _check_penetration(self, step: int) -> None:
-        count, first = self.solver.penetrations()
-        self.stats.max_penetrations = max(self.stats.max_penetrations, count)
-        if count:
+        if self.solver is not None:
+            vmax, amax, deviation, deviation_all, bad = self.solver.extremes()
             s = self.solver.state
-            raise SimulationError("wall_penetration", f"{count} fluid particle(s) inside a wall at "
-                                  f"t = {self.stats.t_s:.6g} s, step {step}; first: particle {first} at "
-                                  f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
+            if bad >= 0:
+                raise SimulationError("non_finite", f"non-finite value at t = {t:.6g} s, step {step}: fluid "
+                                      f"particle {bad} at ({s.x[bad]:.6g}, {s.y[bad]:.6g}) m")
+            self.stats.max_density_deviation = max(self.stats.max_density_deviation, deviation)
+            self.stats.max_density_deviation_all = max(self.stats.max_density_deviation_all, deviation_all)
+            if deviation > self.density_deviation_limit:
+                raise SimulationError("density_deviation", f"|rho - rho0|/rho0 = {deviation:.3g} off the free "
+                                      f"surface exceeds {self.density_deviation_limit:g} at t = {t:.6g} s, step {step}")
+        for body in self.solids:
+            u = body.solver.u
+            if not np.all(np.isfinite(u)):
+                node = int(np.flatnonzero(~np.isfinite(u).all(axis=1))[0])
+                raise SimulationError("non_finite", f"non-finite displacement of solid '{body.name}' at "
+                                      f"t = {t:.6g} s, step {step}: node {node} at {body.mesh.nodes[node].tolist()} m")
+
+    def _check_at_sample(self, step: int) -> None:
+        t = self.stats.t_s
+        for body in self.solids:
+            j = body.solver.smallest_jacobian()
+            self.stats.min_jacobian = min(self.stats.min_jacobian, j)
+            if j <= 0.0:
+                raise SimulationError("inverted_element", f"solid '{body.name}' has an inverted element "
+                                      f"(det F = {j:.3g}) at t = {t:.6g} s, step {step}")
+        if self.solver is None:
+            return
+        s = self.solver.state
+        checks = [("a tank wall",) + tuple(self.solver.penetrations())]
+        checks += [(f"body '{b.name}'",) + tuple(b.penetrations(s, self.solver.params.dx)) for b in self.bodies]
+        total = sum(c[1] for c in checks)
+        self.stats.max_penetrations = max(self.stats.max_penetrations, total)
+        for where, count, first in checks:
+            if count:
+                raise SimulationError("wall_penetration", f"{count} fluid particle(s) inside {where} at "
+                                      f"t = {t:.6g} s, step {step}; first: particle {first} at "
+                                      f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
+
+    # -- stepping --------------------------------------------------------------------------
+    def _advance_bodies(self, t_n: float, dt: float, forces) -> None:
+        for body in self.bodies:
+            body.motion.advance(t_n, dt, forces[body.group])
+            body.place(self.solver.state)
+
+    def _fluid_step(self, t_n: float, dt: float, forces) -> None:
+        """Monaghan (1989) predictor-corrector of the fluid, with the rigid bodies at each stage."""
+        solver = self.solver
+        solver.save_level_n()
+        for body in self.bodies:
+            body.motion.save_level_n()
+        solver.update_from_level_n(0.5 * dt)      # predictor: phi^n + dt/2 F(phi^n)
+        self._advance_bodies(t_n, 0.5 * dt, forces)
+        solver.evaluate()                         # F(phi^{n+1/2})
+        if self.bodies or self.track_impulse:
+            forces = solver.group_forces()
+        if self.track_impulse:
+            self.group_impulse += dt * forces     # what the update below applies, exactly
+        solver.update_from_level_n(dt)            # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
+        self._advance_bodies(t_n, dt, forces)
+
+    def _solid_step(self, t_n: float, dt: float) -> None:
+        for body, load in zip(self.solids, self._solid_loads):
+            body.external_forces(t_n, load)
+            substeps = body.solver.advance(dt, load)
+            self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
+
+    def _stable_dt(self) -> float:
+        if self.fixed_dt_s is not None:
+            return self.fixed_dt_s
+        if self.solver is not None:
+            body_speed = max((b.speed for b in self.bodies), default=0.0)
+            return self.solver.stable_dt(self.cfl, body_speed)
+        return min(s.solver.stable_dt for s in self.solids)
 
     def _sample(self) -> None:
         for obs in self.observers:
@@ -80,31 +153,35 @@ class TimeLoop:
         eps = 1e-12 * max(self.end_time_s, 1.0)
         n_samples = 0
         step = 0
-        rates_current = False     # rates (and cell list) belong to the present state
+        rates_current = False     # fluid rates (and cell list) belong to the present state
         try:
-            solver.sort_fluid_by_cell()
-            solver.evaluate()
-            rates_current = True
+            if solver is not None:
+                solver.sort_fluid_by_cell()
+                solver.evaluate()
+                rates_current = True
             self._sample()
             next_sample = self.sample_interval_s
             while stats.t_s < self.end_time_s - eps:
-                if step % self.reorder_interval_steps == 0 and step > 0:
-                    solver.sort_fluid_by_cell()
-                    rates_current = False
-                if not rates_current:
-                    solver.evaluate()
-                dt = self.fixed_dt_s if self.fixed_dt_s is not None else solver.stable_dt(self.cfl)
+                forces = None
+                if solver is not None:
+                    if step % self.reorder_interval_steps == 0 and step > 0:
+                        solver.sort_fluid_by_cell()
+                        rates_current = False
+                    if not rates_current:
+                        solver.evaluate()
+                    forces = solver.group_forces() if self.bodies else None
+                dt = self._stable_dt()
                 if not dt > self.dt_floor_s:
                     raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
                                           f"{self.dt_floor_s:g} s at t = {stats.t_s:.6g} s, step {step}")
                 # reach the next sample (or the end) in equal steps no longer than dt
                 remaining = min(next_sample, self.end_time_s) - stats.t_s
                 dt = remaining / math.ceil(remaining / dt - 1e-9)
-                solver.save_level_n()
-                solver.update_from_level_n(0.5 * dt)      # predictor: phi^n + dt/2 F(phi^n)
-                solver.evaluate()                         # F(phi^{n+1/2})
-                solver.update_from_level_n(dt)            # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
-                rates_current = False
+                t_n = stats.t_s
+                if solver is not None:
+                    self._fluid_step(t_n, dt, forces)
+                    rates_current = False
+                self._solid_step(t_n, dt)
                 stats.t_s += dt
                 step += 1
                 stats.steps = step
@@ -115,9 +192,10 @@ class TimeLoop:
                     n_samples += 1
                     if abs(stats.t_s - next_sample) <= eps:
                         stats.t_s = next_sample   # remove round-off so samples fall on the grid
-                    self._check_penetration(step)
-                    solver.evaluate()         # probes read pressures and the cell list of this state
-                    rates_current = True
+                    self._check_at_sample(step)
+                    if solver is not None:
+                        solver.evaluate()         # probes read pressures and the cell list of this state
+                        rates_current = True
                     self._sample()
                     next_sample = (n_samples + 1) * self.sample_interval_s
                 if self.progress is not None:

@@ -11,13 +11,11 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
-
-class Strict(BaseModel):
-    """Base: unknown keys are errors, never silently ignored."""
-
-    model_config = ConfigDict(extra="forbid")
+from .body_schema import Body
+from .schema_base import Strict
+from .solid_schema import Solid
 
 
 class Box(Strict):
@@ -113,9 +111,16 @@ class TimeControl(Strict):
         ge=1, le=100000)
 
 
-class PressureProbe(Strict):
+class ProbeBase(Strict):
+    name: str = Field(description="probe name, first part of its CSV columns", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
+
+    @property
+    def columns(self) -> list[str]:
+        return [self.column]
+
+
+class PressureProbe(ProbeBase):
     kind: Literal["pressure"]
-    name: str = Field(description="probe name, first part of its CSV column", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
     x_m: float = Field(description="probe x [m]", ge=-1e3, le=1e3)
     y_m: float = Field(description="probe y [m]", ge=-1e3, le=1e3)
 
@@ -124,25 +129,106 @@ class PressureProbe(Strict):
         return f"{self.name}_pressure_Pa"
 
 
-class FrontProbe(Strict):
+class FrontProbe(ProbeBase):
     kind: Literal["front_position"]
-    name: str = Field(description="probe name, first part of its CSV column", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
 
     @property
     def column(self) -> str:
         return f"{self.name}_x_m"
 
 
-class KineticEnergyProbe(Strict):
+class KineticEnergyProbe(ProbeBase):
     kind: Literal["kinetic_energy"]
-    name: str = Field(description="probe name, first part of its CSV column", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
 
     @property
     def column(self) -> str:
         return f"{self.name}_kinetic_energy_J_per_m"
 
 
-Probe = Annotated[Union[PressureProbe, FrontProbe, KineticEnergyProbe], Field(discriminator="kind")]
+class FluidMomentumProbe(ProbeBase):
+    kind: Literal["fluid_momentum"]
+
+    @property
+    def columns(self) -> list[str]:
+        return [f"{self.name}_momentum_x_kg_m_per_s_per_m", f"{self.name}_momentum_y_kg_m_per_s_per_m"]
+
+
+class TankForceProbe(ProbeBase):
+    """Force the fluid exerts on the tank walls [N/m]."""
+
+    kind: Literal["tank_force"]
+
+    @property
+    def columns(self) -> list[str]:
+        return [f"{self.name}_force_x_N_per_m", f"{self.name}_force_y_N_per_m"]
+
+
+class ImpulseProbe(ProbeBase):
+    """Time integral of the fluid force on the tank walls or a body since the start [N s/m], summed
+    from the half-step forces the integrator applies, so momentum bookkeeping closes exactly."""
+
+    kind: Literal["impulse"]
+    target: str = Field(description="'tank', or the name of a body")
+
+    @property
+    def columns(self) -> list[str]:
+        return [f"{self.name}_impulse_x_N_s_per_m", f"{self.name}_impulse_y_N_s_per_m"]
+
+
+class DeflectionProbe(ProbeBase):
+    """Displacement of a solid point relative to the carrier's rigid motion, along a direction [m]."""
+
+    kind: Literal["deflection"]
+    solid: str = Field(description="name of the solid")
+    x_m: float = Field(description="point x in the undeformed solid [m]", ge=-1e3, le=1e3)
+    y_m: float = Field(description="point y in the undeformed solid [m]", ge=-1e3, le=1e3)
+    direction: tuple[float, float] = Field(description="direction in which deflection is positive (normalised)")
+
+    @property
+    def column(self) -> str:
+        return f"{self.name}_deflection_m"
+
+
+class SolidEnergyProbe(ProbeBase):
+    """Kinetic and strain energy of a solid, and the work done on it by external forces [J/m]."""
+
+    kind: Literal["solid_energy"]
+    solid: str = Field(description="name of the solid")
+
+    @property
+    def columns(self) -> list[str]:
+        return [f"{self.name}_kinetic_J_per_m", f"{self.name}_strain_J_per_m", f"{self.name}_external_work_J_per_m"]
+
+
+class BodyMotionProbe(ProbeBase):
+    """Fluid force on a body [N/m] (y positive up), its vertical velocity and its keel depth."""
+
+    kind: Literal["body_motion"]
+    body: str = Field(description="name of the body observed")
+
+    @property
+    def columns(self) -> list[str]:
+        return [f"{self.name}_force_x_N_per_m", f"{self.name}_force_y_N_per_m",
+                f"{self.name}_velocity_y_m_per_s", f"{self.name}_penetration_m"]
+
+
+class BodyPressureProbe(ProbeBase):
+    """Pressure at a point fixed on a body, moving with it [Pa]."""
+
+    kind: Literal["body_pressure"]
+    body: str = Field(description="name of the body the point is fixed on")
+    x_m: float = Field(description="point x in body coordinates [m]", ge=-1e3, le=1e3)
+    y_m: float = Field(description="point y in body coordinates [m]", ge=-1e3, le=1e3)
+
+    @property
+    def column(self) -> str:
+        return f"{self.name}_pressure_Pa"
+
+
+Probe = Annotated[Union[PressureProbe, FrontProbe, KineticEnergyProbe, FluidMomentumProbe, TankForceProbe,
+                        ImpulseProbe, BodyMotionProbe, BodyPressureProbe, DeflectionProbe, SolidEnergyProbe],
+                  Field(discriminator="kind")]
+
 
 
 class Output(Strict):
@@ -168,16 +254,38 @@ class ReferenceCurve(Strict):
 class Case(Strict):
     name: str = Field(description="case name, also the default run folder", pattern=r"^[a-z0-9_]+$")
     description: str = Field("", description="one line shown by `wcsph-spim cases`")
-    fluid: Fluid
-    tank: Tank
+    fluid: Optional[Fluid] = Field(None, description="the water; null for a solid-only case")
+    tank: Optional[Tank] = Field(None, description="the tank; required with fluid")
     discretisation: Discretisation
     time: TimeControl
+    bodies: list[Body] = Field(default_factory=list)
+    solids: list[Solid] = Field(default_factory=list)
     probes: list[Probe] = Field(default_factory=list)
     output: Output
     references: list[ReferenceCurve] = Field(default_factory=list)
 
     @model_validator(mode="after")
     def _cross_checks(self) -> "Case":
+        if (self.fluid is None) != (self.tank is None):
+            raise ValueError("fluid and tank go together: give both, or neither for a solid-only case")
+        if self.fluid is None and not self.solids:
+            raise ValueError("a case needs fluid and tank, or at least one solid")
+        if self.fluid is None and self.bodies:
+            raise ValueError("rigid bodies need fluid and tank")
+        if self.fluid is not None and self.solids:
+            raise ValueError("solids together with fluid need the two-way coupling, which this version "
+                             "does not have yet: run a solid on its own (no fluid, no tank)")
+        solid_names = [s.name for s in self.solids]
+        if len(set(solid_names)) != len(solid_names):
+            raise ValueError(f"solids: names must be unique, got {solid_names}")
+        for i, probe in enumerate(self.probes):
+            if hasattr(probe, "solid") and probe.solid not in solid_names:
+                raise ValueError(f"probes.{i} ({probe.name}) observes solid '{probe.solid}', "
+                                 f"but the solids are {solid_names}")
+            if self.fluid is None and probe.kind not in ("deflection", "solid_energy"):
+                raise ValueError(f"probes.{i} ({probe.name}): a '{probe.kind}' probe needs fluid")
+        if self.fluid is None:
+            return self
         d = self.discretisation
         support = 2.0 * d.h_m
         if d.resolved_wall_layers * d.dx_m < support - 1e-12:
@@ -201,7 +309,21 @@ class Case(Strict):
         if fi is not None and abs(fi / pi - round(fi / pi)) > 1e-6:
             raise ValueError(f"output.field_interval_s ({fi} s) must be a whole multiple of "
                              f"output.probe_interval_s ({pi} s)")
-        columns = {p.column for p in self.probes}
+        body_names = [b.name for b in self.bodies]
+        if len(set(body_names)) != len(body_names):
+            raise ValueError(f"bodies: names must be unique, got {body_names}")
+        for i, body in enumerate(self.bodies):
+            xs = [body.x_m + v[0] for v in body.body_vertices()]
+            if min(xs) <= tank_box.x_min_m or max(xs) >= tank_box.x_max_m:
+                raise ValueError(f"bodies.{i} ({body.name}) spans x = {min(xs):.4g} .. {max(xs):.4g} m, "
+                                 f"outside the tank's {tank_box.x_min_m:g} .. {tank_box.x_max_m:g} m")
+        for i, probe in enumerate(self.probes):
+            if hasattr(probe, "body") and probe.body not in body_names:
+                raise ValueError(f"probes.{i} ({probe.name}) observes body '{probe.body}', "
+                                 f"but the bodies are {body_names}")
+            if isinstance(probe, ImpulseProbe) and probe.target not in ["tank"] + body_names:
+                raise ValueError(f"probes.{i}.target = '{probe.target}': must be 'tank' or one of the bodies {body_names}")
+        columns = {c for p in self.probes for c in p.columns}
         for i, ref in enumerate(self.references):
             if ref.column not in columns:
                 raise ValueError(f"references.{i}.column '{ref.column}' is not a probe column; "
@@ -209,15 +331,31 @@ class Case(Strict):
         return self
 
     def expected_max_speed(self) -> float:
+        """Largest speed the flow is expected to reach: the case's value, or the larger of the
+        collapse speed sqrt(2 g H) of the tallest water block and the bodies' start speeds."""
         if self.fluid.expected_max_speed_m_per_s is not None:
             return self.fluid.expected_max_speed_m_per_s
         height = max(b.y_max_m - b.y_min_m for b in self.fluid.blocks)
-        return math.sqrt(2.0 * max(self.fluid.gravity_m_per_s2, 1e-12) * height)
+        speed = math.sqrt(2.0 * max(self.fluid.gravity_m_per_s2, 1e-12) * height)
+        for body in self.bodies:
+            m = body.motion
+            if m.kind == "free_fall":
+                speed = max(speed, abs(m.initial_velocity_y_m_per_s))
+            elif m.velocity_m_per_s is not None:
+                speed = max(speed, math.hypot(*m.velocity_m_per_s))
+        return speed
+
+    @property
+    def still_water_level_m(self) -> float:
+        """Top of the water blocks: the free surface bodies are placed against."""
+        return max(b.y_max_m for b in self.fluid.blocks)
 
 
 def case_warnings(case: Case) -> list[str]:
     """Checks that do not stop a run but that its user must see."""
     out: list[str] = []
+    if case.fluid is None:
+        return out
     c0 = case.fluid.sound_speed_m_per_s
     vmax = case.expected_max_speed()
     if c0 < 10.0 * vmax:

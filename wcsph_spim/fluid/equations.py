@@ -192,11 +192,14 @@ def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, v
 
 
 @njit(cache=True)
-def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0):
-    """Largest speed, acceleration, |rho - rho0|/rho0, and whether any value is not finite."""
+def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0, free_surface):
+    """Largest speed, acceleration, |rho - rho0|/rho0 off the free surface (the weak-compressibility
+    check: a spray particle expanding at p = 0 says nothing about it), the same over all fluid
+    particles, and the first particle with a non-finite value (-1 if none)."""
     v2 = 0.0
     a2 = 0.0
     dev = 0.0
+    dev_all = 0.0
     bad = -1
     for i in range(n_fluid):
         s = vx[i] * vx[i] + vy[i] * vy[i]
@@ -208,8 +211,10 @@ def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0):
             continue
         v2 = max(v2, s)
         a2 = max(a2, q)
-        dev = max(dev, d)
-    return np.sqrt(v2), np.sqrt(a2), dev, bad
+        dev_all = max(dev_all, d)
+        if not free_surface[i]:
+            dev = max(dev, d)
+    return np.sqrt(v2), np.sqrt(a2), dev, dev_all, bad
 
 
 @njit(cache=True)

@@ -58,13 +58,14 @@ class FluidSolver:
             self._kernel_sum_ready = True
         self.evaluations += 1
 
-    def extremes(self) -> tuple[float, float, float, int]:
+    def extremes(self) -> tuple[float, float, float, float, int]:
+        """(max |v|, max |a|, max |rho-rho0|/rho0 off the free surface, the same for all, first bad)."""
         s, r = self.state, self.rates
-        return eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0)
+        return eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0, r.free_surface)
 
     def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
         """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|)."""
-        vmax, amax, _, _ = self.extremes()
+        vmax, amax, _, _, _ = self.extremes()
         p = self.params
         dt = cfl * p.h / (p.c0 + max(vmax, extra_speed))
         if amax > 0.0:

@@ -1,0 +1,108 @@
+"""ES-PIM explicit dynamics: the clamped plate against beam theory, energy, stability limit."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from tests.conftest import CASES
+from wcsph_spim.case.loader import load_case
+from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.runner import run_case
+from wcsph_spim.solid.espim import Material
+from wcsph_spim.solid.mesh import plate
+from wcsph_spim.solid.solver import ElasticSolid
+
+E, NU, RHO, T, L, Q = 67.5e9, 0.34, 2700.0, 0.04, 0.6093, 1.0e6
+E_PS = E / (1 - NU ** 2)          # plane-strain modulus
+G = E / (2 * (1 + NU))
+KAPPA = 5.0 / 6.0
+
+
+def timoshenko_clamped_first_frequency(n=400):
+    """First natural frequency [Hz] of a clamped-clamped Timoshenko beam: 2-node elements with
+    one-point (reduced) shear integration, consistent mass with rotary inertia; converged at n = 400."""
+    h = L / n
+    EI, kGA, rA, rI = E_PS * T ** 3 / 12, KAPPA * G * T, RHO * T, RHO * T ** 3 / 12
+    K = np.zeros((2 * n + 2, 2 * n + 2))
+    M = np.zeros_like(K)
+    for e in range(n):
+        d = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3]          # (w, theta) at both ends
+        kb = EI / h * np.array([[0, 0, 0, 0], [0, 1, 0, -1], [0, 0, 0, 0], [0, -1, 0, 1]])
+        B = np.array([-1 / h, -0.5, 1 / h, -0.5])            # gamma = w' - theta at the midpoint
+        ks = kGA * h * np.outer(B, B)
+        mw = rA * h / 6 * np.array([[2, 1], [1, 2]])
+        mt = rI * h / 6 * np.array([[2, 1], [1, 2]])
+        me = np.zeros((4, 4))
+        me[np.ix_([0, 2], [0, 2])] = mw
+        me[np.ix_([1, 3], [1, 3])] = mt
+        K[np.ix_(d, d)] += kb + ks
+        M[np.ix_(d, d)] += me
+    free = np.arange(2, 2 * n)
+    w2 = scipy.linalg.eigh(K[np.ix_(free, free)], M[np.ix_(free, free)], eigvals_only=True, subset_by_index=[0, 0])[0]
+    return np.sqrt(w2) / (2 * np.pi)
+
+
+@pytest.fixture(scope="module")
+def plate_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("plate")
+    loaded = load_case(CASES / "clamped_plate_vibration.yaml", ["output.field_interval_s=null"])
+    result = run_case(loaded, out)
+    return result, read_probe_csv(out / "probes.csv")
+
+
+def test_clamped_plate_mean_deflection_matches_static_timoshenko(plate_run):
+    result, h = plate_run
+    assert result.completed
+    D = E_PS * T ** 3 / 12
+    static = Q * L ** 4 / (384 * D) + Q * L ** 2 / (8 * KAPPA * G * T)
+    assert h["mid_deflection_m"].mean() == pytest.approx(static, rel=0.05)
+
+
+def test_clamped_plate_oscillates_at_the_first_timoshenko_frequency(plate_run):
+    _, h = plate_run
+    t, w = h["time_s"], h["mid_deflection_m"]
+    x = w - w.mean()
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    crossings = t[up] - x[up] * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
+    measured = 1.0 / np.diff(crossings).mean()
+    expected = timoshenko_clamped_first_frequency()
+    assert 560.0 < expected < 580.0          # CASES.md: about 570 Hz with shear
+    assert measured == pytest.approx(expected, rel=0.05)
+
+
+def test_clamped_plate_conserves_energy_once_loaded(plate_run):
+    _, h = plate_run
+    total = h["plate_kinetic_J_per_m"] + h["plate_strain_J_per_m"] - h["plate_external_work_J_per_m"]
+    loaded = h["time_s"] > 0.0
+    assert np.abs(total[loaded] - total[loaded][0]).max() < 0.005 * h["plate_strain_J_per_m"].max()
+
+
+def free_vibration(factor, steps=3000):
+    mesh = plate(0.2, 0.02, 0.005)
+    solid = ElasticSolid(mesh=mesh, material=Material(RHO, E, NU), fixed_nodes=mesh.node_sets["left_end"])
+    rng = np.random.default_rng(1)
+    solid.v[solid.free] = rng.standard_normal((solid.free.sum(), 2))      # every mode excited
+    zero = np.zeros_like(solid.u)
+    start = solid.kinetic_energy
+    with np.errstate(over="ignore", invalid="ignore"):      # the unstable case overflows on purpose
+        for _ in range(steps):
+            solid.step(factor * solid.critical_dt, zero)
+            if not np.isfinite(solid.u).all():
+                return np.inf, solid
+    return (solid.kinetic_energy + solid.strain_energy) / start, solid
+
+
+def test_stepping_above_the_reported_stable_dt_diverges_and_below_stays_bounded():
+    grown, solid = free_vibration(1.1)
+    assert grown > 1e6
+    bounded, _ = free_vibration(0.9)
+    assert 0.5 < bounded < 2.0
+    # the eigenvalue limit is the sharper one: NUMERICS.md's 0.9 l_min/c_d is below it
+    assert solid.length_bound_dt() < solid.critical_dt
+
+
+def test_advance_subcycles_at_the_stable_step():
+    mesh = plate(0.2, 0.02, 0.005)
+    solid = ElasticSolid(mesh=mesh, material=Material(RHO, E, NU), fixed_nodes=mesh.node_sets["left_end"])
+    n = solid.advance(10.5 * solid.stable_dt, np.zeros_like(solid.u))
+    assert n == 11 and solid.t == pytest.approx(10.5 * solid.stable_dt)

@@ -1,0 +1,85 @@
+"""Rigid bodies in water: floating at rest, constant-velocity wedge entry, momentum bookkeeping."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import CASES
+from wcsph_spim.analysis.slamming_theory import WedgeDrop, solve
+from wcsph_spim.case.loader import load_case
+from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.runner import run_case
+
+G = 9.81
+
+
+def running_mean(t, v, width_s):
+    """Mean over a centred window: the acoustic ringing of WCSPH (period ~ depth/c0) averaged out."""
+    out = np.empty_like(v)
+    for i, ti in enumerate(t):
+        w = np.abs(t - ti) <= 0.5 * width_s
+        out[i] = v[w].mean()
+    return out
+
+
+def test_floating_box_stays_at_rest_with_force_balancing_weight(tmp_path):
+    loaded = load_case(CASES / "floating_box.yaml", ["time.end_time_s=0.6", "output.field_interval_s=null"])
+    result = run_case(loaded, tmp_path)
+    assert result.completed and result.summary["wall_penetrations"] == 0
+    h = read_probe_csv(tmp_path / "probes.csv")
+    weight = 40.0 * G
+    late = h["time_s"] >= 0.2
+    assert h["box_force_y_N_per_m"][late].mean() == pytest.approx(weight, rel=0.02)
+    assert np.abs(h["box_velocity_y_m_per_s"]).max() < 0.01
+    assert np.abs(h["box_penetration_m"] - 0.1).max() < 0.25 * loaded.case.discretisation.dx_m
+
+
+@pytest.fixture(scope="module")
+def constant_velocity_wedge(tmp_path_factory):
+    out = tmp_path_factory.mktemp("wedge")
+    loaded = load_case(CASES / "zhao_wedge.yaml", [
+        # the paper's dx: at dx = 0.01 the jet root detaches intermittently and the force dips to
+        # 0.7 of the theory (VALIDATION.md)
+        "discretisation.dx_m=0.005", "time.end_time_s=0.0135", "output.field_interval_s=null",
+        "output.probe_interval_s=2e-5",
+        "bodies.0.motion={kind: prescribed, velocity_m_per_s: [0.0, -6.15]}",
+        "probes=[{kind: body_motion, name: body, body: wedge}, {kind: fluid_momentum, name: fluid},"
+        " {kind: impulse, name: on_tank, target: tank}, {kind: impulse, name: on_body, target: wedge}]",
+        "references=[]"])
+    result = run_case(loaded, out)
+    return loaded, result, read_probe_csv(out / "probes.csv")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bar not met: the SPH force (1 ms running mean) is 8-23 % below generalized Wagner for "
+    "0.3 <= c/b <= 0.9 at dx = 0.005 m, worst 0.77 at c/b = 0.37; 25-30 % below at dx = 0.01 m "
+    "(VALIDATION.md, 'Rigid wedge')"))
+def test_constant_velocity_wedge_force_follows_generalized_wagner(constant_velocity_wedge):
+    _, result, h = constant_velocity_wedge
+    assert result.completed and result.summary["wall_penetrations"] == 0
+    theory = solve(WedgeDrop(deadrise_deg=30.0, half_breadth_m=0.25, initial_speed_m_per_s=6.15), "gw")
+    c_over_b = np.interp(h["time_s"], theory["t_s"], theory["c_m"]) / 0.25
+    window = (c_over_b >= 0.3) & (c_over_b <= 0.9)
+    t = h["time_s"][window]
+    sph = running_mean(h["time_s"], h["body_force_y_N_per_m"], 1e-3)[window]
+    gw = np.interp(t, theory["t_s"], theory["F_N_per_m"])
+    assert np.max(np.abs(sph - gw) / gw) < 0.15
+    # linear growth: the slope of a straight-line fit within 15 % of the theory's
+    slope_sph = np.polyfit(t, h["body_force_y_N_per_m"][window], 1)[0]
+    slope_gw = np.polyfit(t, gw, 1)[0]
+    assert slope_sph == pytest.approx(slope_gw, rel=0.15)
+
+
+def test_fluid_momentum_changes_by_weight_minus_forces_on_body_and_tank(constant_velocity_wedge):
+    # d(sum m v)/dt = M g - F_body - F_tank: the fluid-fluid forces (pressure, viscosity) cancel in
+    # pairs, and what the fluid exerts on dummies is exactly the reaction of what they do to it
+    _, result, h = constant_velocity_wedge
+    t = h["time_s"]
+    weight_impulse = -result.summary["fluid_mass_kg_per_m"] * G * t
+    change = h["fluid_momentum_y_kg_m_per_s_per_m"] - h["fluid_momentum_y_kg_m_per_s_per_m"][0]
+    expected = weight_impulse - h["on_body_impulse_y_N_s_per_m"] - h["on_tank_impulse_y_N_s_per_m"]
+    assert np.abs(h["on_body_impulse_y_N_s_per_m"][-1]) > 100.0    # the wedge has pushed the water
+    assert np.max(np.abs(change - expected)) < 0.01 * np.abs(change).max()
+    # horizontally the symmetric entry gives no net force
+    change_x = h["fluid_momentum_x_kg_m_per_s_per_m"] - h["fluid_momentum_x_kg_m_per_s_per_m"][0]
+    expected_x = -h["on_body_impulse_x_N_s_per_m"] - h["on_tank_impulse_x_N_s_per_m"]
+    assert np.max(np.abs(change_x - expected_x)) < 0.01 * np.abs(change).max()

@@ -1,0 +1,1 @@
+"""Bodies: geometry into dummy particles, and the motions that move them."""

@@ -1,0 +1,127 @@
+"""Polygon geometry: which lattice points a body's dummy particles occupy, and penetration tests."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+def point_in_polygon(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Even-odd rule, vectorised over points; vertices (k, 2)."""
+    inside = np.zeros(px.shape, bool)
+    vx, vy = vertices[:, 0], vertices[:, 1]
+    j = len(vertices) - 1
+    for i in range(len(vertices)):
+        crosses = ((vy[i] > py) != (vy[j] > py)) & (
+            px < (vx[j] - vx[i]) * (py - vy[i]) / np.where(vy[j] != vy[i], vy[j] - vy[i], 1.0) + vx[i])
+        inside ^= crosses
+        j = i
+    return inside
+
+
+def distance_to_boundary(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """Distance from each point to the nearest polygon edge."""
+    d = np.full(px.shape, np.inf)
+    for i in range(len(vertices)):
+        ax, ay = vertices[i]
+        bx, by = vertices[(i + 1) % len(vertices)]
+        ex, ey = bx - ax, by - ay
+        t = np.clip(((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
+        d = np.minimum(d, np.hypot(px - (ax + t * ex), py - (ay + t * ey)))
+    return d
+
+
+def shell_on_lattice(vertices: np.ndarray, dx: float, thickness: float, x_anchor: float, y_anchor: float):
+    """Lattice points x_anchor + (i + 1/2) dx, y_anchor + (j + 1/2) dx inside the polygon and within
+    `thickness` of its boundary: a body's layers of dummy particles on the fluid lattice."""
+    lo = vertices.min(axis=0)
+    hi = vertices.max(axis=0)
+    i0 = int(np.floor((lo[0] - x_anchor) / dx)) - 1
+    i1 = int(np.ceil((hi[0] - x_anchor) / dx)) + 1
+    j0 = int(np.floor((lo[1] - y_anchor) / dx)) - 1
+    j1 = int(np.ceil((hi[1] - y_anchor) / dx)) + 1
+    xs = x_anchor + (np.arange(i0, i1) + 0.5) * dx
+    ys = y_anchor + (np.arange(j0, j1) + 0.5) * dx
+    gx, gy = (a.ravel() for a in np.meshgrid(xs, ys, indexing="xy"))
+    keep = point_in_polygon(gx, gy, vertices)
+    keep[keep] = distance_to_boundary(gx[keep], gy[keep], vertices) <= thickness
+    return gx[keep], gy[keep]
+
+
+def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.ndarray, np.ndarray]:
+    """Dummy particles in `layers` rows parallel to each face of a counter-clockwise polygon, at
+    depths (k + 1/2) dx inside it, spaced about dx along the face. Where the rows of two faces meet
+    at a corner, points closer than 0.7 dx to an already placed one are dropped, faces first.
+
+    A face that enters the water then meets it everywhere at once at the resolution dx, instead of
+    row by row as a staircase on the fluid lattice does (each row an impact of water-hammer
+    pressure rho c0 V)."""
+    from scipy.spatial import cKDTree
+
+    candidates = []
+    k = len(vertices)
+    for i in range(k):
+        a = vertices[i]
+        b = vertices[(i + 1) % k]
+        e = b - a
+        length = float(np.hypot(*e))
+        t = e / length
+        inward = np.array([-t[1], t[0]])       # interior on the left of a counter-clockwise edge
+        n_along = max(1, int(round(length / dx)))
+        s = (np.arange(n_along) + 0.5) * (length / n_along)
+        for layer in range(layers):
+            depth = (layer + 0.5) * dx
+            candidates.append(a + s[:, None] * t + depth * inward)
+    pts = np.concatenate(candidates)
+    inside = point_in_polygon(pts[:, 0], pts[:, 1], vertices)
+    inside &= distance_to_boundary(pts[:, 0], pts[:, 1], vertices) >= 0.5 * dx - 1e-9 * dx
+    pts = pts[inside]
+    # order: nearest the surface first, so corners keep the outer rows
+    depth = distance_to_boundary(pts[:, 0], pts[:, 1], vertices)
+    pts = pts[np.argsort(depth, kind="stable")]
+    tree = cKDTree(pts)
+    keep = np.ones(len(pts), bool)
+    for i, j in sorted(tree.query_pairs(0.7 * dx)):
+        if keep[i] and keep[j]:
+            keep[j] = False
+    pts = pts[keep]
+    return pts[:, 0], pts[:, 1]
+
+
+@njit(cache=True)
+def count_inside_polygon(n_fluid, x, y, vertices, origin_x, origin_y, min_depth):
+    """Fluid particles inside the polygon (body coordinates, shifted by the origin) by more than
+    `min_depth` from its boundary: penetrations of a body. Returns (count, first index)."""
+    count = 0
+    first = -1
+    k = vertices.shape[0]
+    xmin = vertices[:, 0].min() + origin_x
+    xmax = vertices[:, 0].max() + origin_x
+    ymin = vertices[:, 1].min() + origin_y
+    ymax = vertices[:, 1].max() + origin_y
+    for a in range(n_fluid):
+        px = x[a]
+        py = y[a]
+        if px < xmin or px > xmax or py < ymin or py > ymax:
+            continue
+        px -= origin_x
+        py -= origin_y
+        inside = False
+        dmin = np.inf
+        j = k - 1
+        for i in range(k):
+            xi, yi = vertices[i, 0], vertices[i, 1]
+            xj, yj = vertices[j, 0], vertices[j, 1]
+            if (yi > py) != (yj > py):
+                if px < (xj - xi) * (py - yi) / (yj - yi) + xi:
+                    inside = not inside
+            ex, ey = xj - xi, yj - yi
+            t = ((px - xi) * ex + (py - yi) * ey) / (ex * ex + ey * ey)
+            t = min(max(t, 0.0), 1.0)
+            dmin = min(dmin, np.hypot(px - xi - t * ex, py - yi - t * ey))
+            j = i
+        if inside and dmin > min_depth:
+            count += 1
+            if first < 0:
+                first = a
+    return count, first

@@ -1,0 +1,80 @@
+"""Case schema for elastic solids: mesh, material, supports, loads (NUMERICS.md section 2)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Optional, Union
+
+from pydantic import Field
+
+from .schema_base import Strict
+
+
+class PlateMesh(Strict):
+    """Structured T3 plate: the bottom face runs from origin_m along the inclination, the
+    thickness lies to its left. Node sets: left_end, right_end, left_mid, right_mid,
+    bottom_face, top_face, all; faces: bottom_face, top_face."""
+
+    kind: Literal["plate"]
+    length_m: float = Field(description="plate length along its axis [m]", gt=0.0, le=100.0)
+    thickness_m: float = Field(description="plate thickness [m]", gt=0.0, le=10.0)
+    inclination_deg: float = Field(0.0, description="angle of the plate axis to +x [deg]", ge=-180.0, le=180.0)
+    origin_m: tuple[float, float] = Field((0.0, 0.0), description="start of the bottom face [m]")
+    node_spacing_m: Optional[float] = Field(None, description="node spacing [m]; default discretisation.dx_m",
+                                            gt=0.0, le=1.0)
+
+
+class FileMesh(Strict):
+    """Any triangle mesh meshio reads; named node sets from the file's point sets."""
+
+    kind: Literal["file"]
+    path: str = Field(description="mesh file, relative to the case file (.msh, .vtu, .xdmf, ...)")
+
+
+Mesh = Annotated[Union[PlateMesh, FileMesh], Field(discriminator="kind")]
+
+
+class SolidMaterial(Strict):
+    density_kg_per_m3: float = Field(description="solid density [kg/m^3]", gt=0.0, le=30000.0)
+    youngs_modulus_Pa: float = Field(description="Young's modulus E [Pa]", gt=0.0, le=1e13)
+    poisson_ratio: float = Field(description="Poisson's ratio nu [-]", ge=0.0, lt=0.5)
+    model: Literal["plane_strain", "plane_stress"] = Field("plane_strain", description="2D model")
+
+
+class Support(Strict):
+    """Nodes held at the rigid (carrier) motion: 'clamped' for a whole end section, 'pinned' for a
+    single node (a 2D section may rotate about it)."""
+
+    kind: Literal["clamped", "pinned"]
+    nodes: str = Field(description="name of a node set of the mesh")
+
+
+class PressureLoad(Strict):
+    """Uniform pressure on a named face, following the deformed face (positive pushes into the solid)."""
+
+    kind: Literal["pressure"]
+    face: str = Field(description="name of a face of the mesh")
+    pressure_Pa: float = Field(description="pressure [Pa]", ge=-1e10, le=1e10)
+    start_time_s: float = Field(0.0, description="applied suddenly at this time [s]", ge=0.0)
+
+
+class PointLoad(Strict):
+    """A force shared equally by the nodes of a set, held from start_time_s."""
+
+    kind: Literal["point"]
+    nodes: str = Field(description="name of a node set of the mesh")
+    force_N_per_m: tuple[float, float] = Field(description="total force (fx, fy) on the set [N/m]")
+    start_time_s: float = Field(0.0, description="applied suddenly at this time [s]", ge=0.0)
+
+
+Load = Annotated[Union[PressureLoad, PointLoad], Field(discriminator="kind")]
+
+
+class Solid(Strict):
+    name: str = Field(description="solid name", pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
+    mesh: Mesh
+    material: SolidMaterial
+    supports: list[Support] = Field(description="held node sets", min_length=1)
+    loads: list[Load] = Field(default_factory=list)
+    carrier_velocity_m_per_s: tuple[float, float] = Field(
+        (0.0, 0.0), description="constant velocity of the rigid carrier the supports ride on [m/s]")
+    damping_per_s: float = Field(0.0, description="mass-proportional damping c [1/s]; 0 for none", ge=0.0, le=1e6)

@@ -1,0 +1,92 @@
+"""An elastic solid of a case: its ES-PIM solver, the loads the case puts on it, and the
+geometry probes need (which triangle a point lies in)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..case.solid_schema import PointLoad, PressureLoad, Solid
+from .espim import Material
+from .mesh import MeshError, TriMesh, plate, read_mesh
+from .solver import ElasticSolid
+
+
+def build_mesh(solid: Solid, dx: float, case_dir: Path | None) -> TriMesh:
+    m = solid.mesh
+    if m.kind == "plate":
+        return plate(m.length_m, m.thickness_m, m.node_spacing_m or dx, m.inclination_deg, m.origin_m)
+    return read_mesh((case_dir or Path.cwd()) / m.path)
+
+
+def face_forces(positions: np.ndarray, segments: np.ndarray, pressure: float, out: np.ndarray) -> None:
+    """Follower pressure on boundary segments (solid on their left): f = -p n L / 2 to each end
+    node, n the deformed outward normal and L the deformed length (NUMERICS.md section 3)."""
+    a = positions[segments[:, 0]]
+    b = positions[segments[:, 1]]
+    e = b - a
+    # outward normal times length: the right-hand side of a segment with the solid on its left
+    n_len = np.column_stack([e[:, 1], -e[:, 0]])
+    f = -0.5 * pressure * n_len
+    np.add.at(out, segments[:, 0], f)
+    np.add.at(out, segments[:, 1], f)
+
+
+@dataclass
+class SolidBody:
+    name: str
+    spec: Solid
+    mesh: TriMesh
+    solver: ElasticSolid
+
+    @classmethod
+    def build(cls, spec: Solid, dx: float, case_dir: Path | None) -> "SolidBody":
+        mesh = build_mesh(spec, dx, case_dir)
+        for where, names in (("supports", [s.nodes for s in spec.supports]),
+                             ("loads", [ld.nodes for ld in spec.loads if isinstance(ld, PointLoad)])):
+            for name in names:
+                if name not in mesh.node_sets:
+                    raise MeshError(f"solid '{spec.name}' {where}: no node set '{name}'; the mesh has "
+                                    f"{sorted(mesh.node_sets)}")
+        for ld in spec.loads:
+            if isinstance(ld, PressureLoad) and ld.face not in mesh.faces:
+                raise MeshError(f"solid '{spec.name}' loads: no face '{ld.face}'; the mesh has {sorted(mesh.faces)}")
+        fixed = np.unique(np.concatenate([mesh.node_sets[s.nodes] for s in spec.supports]))
+        mat = spec.material
+        material = Material(mat.density_kg_per_m3, mat.youngs_modulus_Pa, mat.poisson_ratio,
+                            "strain" if mat.model == "plane_strain" else "stress")
+        solver = ElasticSolid(mesh=mesh, material=material, fixed_nodes=fixed, damping_per_s=spec.damping_per_s,
+                              carrier_velocity=np.asarray(spec.carrier_velocity_m_per_s, dtype=np.float64))
+        return cls(name=spec.name, spec=spec, mesh=mesh, solver=solver)
+
+    def external_forces(self, t: float, out: np.ndarray) -> np.ndarray:
+        """Nodal forces of the case's loads at time t [N/m], into `out`."""
+        out[:] = 0.0
+        positions = None
+        for ld in self.spec.loads:
+            if t < ld.start_time_s:
+                continue
+            if isinstance(ld, PressureLoad):
+                if positions is None:
+                    positions = self.solver.positions()
+                face_forces(positions, self.mesh.faces[ld.face], ld.pressure_Pa, out)
+            else:
+                nodes = self.mesh.node_sets[ld.nodes]
+                out[nodes] += np.asarray(ld.force_N_per_m) / len(nodes)
+        return out
+
+    def locate(self, x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
+        """(three nodes, barycentric weights) of the reference triangle holding the point."""
+        p = self.mesh.nodes[self.mesh.triangles]
+        v0, v1, v2 = p[:, 0], p[:, 1], p[:, 2]
+        det = (v1[:, 0] - v0[:, 0]) * (v2[:, 1] - v0[:, 1]) - (v2[:, 0] - v0[:, 0]) * (v1[:, 1] - v0[:, 1])
+        l1 = ((x - v0[:, 0]) * (v2[:, 1] - v0[:, 1]) - (v2[:, 0] - v0[:, 0]) * (y - v0[:, 1])) / det
+        l2 = ((v1[:, 0] - v0[:, 0]) * (y - v0[:, 1]) - (x - v0[:, 0]) * (v1[:, 1] - v0[:, 1])) / det
+        l0 = 1.0 - l1 - l2
+        inside = np.flatnonzero((l0 >= -1e-9) & (l1 >= -1e-9) & (l2 >= -1e-9))
+        if inside.size == 0:
+            raise MeshError(f"point ({x}, {y}) m is not inside solid '{self.name}'")
+        e = inside[0]
+        return self.mesh.triangles[e], np.array([l0[e], l1[e], l2[e]])

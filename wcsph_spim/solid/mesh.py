@@ -1,0 +1,119 @@
+"""Triangle (T3) meshes for the solid: structured plates, the two-plate wedge, or any mesh file.
+
+A `TriMesh` holds reference node coordinates, counter-clockwise triangles and named node sets
+(`left_end`, `right_end`, `left_mid`, `right_mid`, `bottom_face`, `top_face` for a plate).
+Inverted or degenerate triangles are rejected with the element and its nodes named.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+class MeshError(ValueError):
+    """A mesh the solid solver cannot use; the message names the element or file."""
+
+
+@dataclass
+class TriMesh:
+    nodes: np.ndarray                        # (n, 2) reference coordinates [m]
+    triangles: np.ndarray                    # (m, 3) node indices, counter-clockwise
+    node_sets: dict[str, np.ndarray] = field(default_factory=dict)
+    faces: dict[str, np.ndarray] = field(default_factory=dict)   # name -> (k, 2) boundary segments
+
+    def __post_init__(self) -> None:
+        self.nodes = np.ascontiguousarray(self.nodes, dtype=np.float64)
+        self.triangles = np.ascontiguousarray(self.triangles, dtype=np.int64)
+        check_triangles(self.nodes, self.triangles)
+
+    @property
+    def areas(self) -> np.ndarray:
+        return triangle_areas(self.nodes, self.triangles)
+
+    def smallest_height(self) -> float:
+        """Smallest triangle height: twice the area over the longest edge."""
+        p = self.nodes[self.triangles]
+        edges = np.stack([p[:, 1] - p[:, 0], p[:, 2] - p[:, 1], p[:, 0] - p[:, 2]], axis=1)
+        longest = np.linalg.norm(edges, axis=2).max(axis=1)
+        return float((2.0 * self.areas / longest).min())
+
+
+def triangle_areas(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    p = nodes[triangles]
+    return 0.5 * ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                  - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1]))
+
+
+def check_triangles(nodes: np.ndarray, triangles: np.ndarray) -> None:
+    if triangles.ndim != 2 or triangles.shape[1] != 3:
+        raise MeshError(f"triangles must be an (m, 3) array, got shape {triangles.shape}")
+    if triangles.min() < 0 or triangles.max() >= len(nodes):
+        raise MeshError(f"triangles reference nodes outside 0..{len(nodes) - 1}")
+    areas = triangle_areas(nodes, triangles)
+    scale = np.ptp(nodes, axis=0).max() ** 2
+    bad = np.flatnonzero(areas <= 1e-12 * scale)
+    if bad.size:
+        e = int(bad[0])
+        kind = "degenerate (zero area)" if abs(areas[e]) <= 1e-12 * scale else "inverted (clockwise)"
+        raise MeshError(f"{bad.size} bad triangle(s); first: element {e}, nodes {triangles[e].tolist()} at "
+                        f"{nodes[triangles[e]].round(6).tolist()} is {kind}")
+
+
+def plate(length: float, thickness: float, spacing: float, inclination_deg: float = 0.0,
+          origin: tuple[float, float] = (0.0, 0.0)) -> TriMesh:
+    """A straight plate: its bottom face runs from `origin` along the inclination; the thickness
+    lies to the left of that direction. Cells about `spacing` square, each split into two
+    triangles along the same diagonal. That pattern bends best under edge smoothing: a cantilever
+    with 4 layers comes out 1.7 % stiff with it, 6.8 % with chequerboard diagonals (measured,
+    L/t = 10, docs/NUMERICS-notes.md); tests/solid/test_espim.py holds the 3 % bar."""
+    nx = max(1, int(round(length / spacing)))
+    ny = max(1, int(round(thickness / spacing)))
+    s = np.linspace(0.0, length, nx + 1)
+    n = np.linspace(0.0, thickness, ny + 1)
+    ss, nn = np.meshgrid(s, n, indexing="xy")           # node (j, i) at index j * (nx + 1) + i
+    a = math.radians(inclination_deg)
+    t = np.array([math.cos(a), math.sin(a)])
+    normal = np.array([-t[1], t[0]])
+    nodes = np.asarray(origin) + ss.ravel()[:, None] * t + nn.ravel()[:, None] * normal
+    tris = []
+    for j in range(ny):
+        for i in range(nx):
+            n00 = j * (nx + 1) + i
+            n10, n01, n11 = n00 + 1, n00 + nx + 1, n00 + nx + 2
+            tris += [(n00, n10, n11), (n00, n11, n01)]
+    idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    bottom = np.stack([idx[0, :-1], idx[0, 1:]], axis=1)
+    top = np.stack([idx[-1, 1:], idx[-1, :-1]], axis=1)
+    sets = {"left_end": idx[:, 0], "right_end": idx[:, -1], "bottom_face": idx[0, :], "top_face": idx[-1, :],
+            "left_mid": idx[[ny // 2], 0], "right_mid": idx[[ny // 2], -1], "all": idx.ravel()}
+    return TriMesh(nodes=nodes, triangles=np.array(tris), node_sets=sets,
+                   faces={"bottom_face": bottom, "top_face": top})
+
+
+def read_mesh(path: Path) -> TriMesh:
+    """Any triangle mesh meshio reads (gmsh .msh, .vtu, .xdmf, ...). Triangles are reoriented
+    counter-clockwise; named node sets come from meshio's point sets, where the file has them."""
+    import meshio
+
+    try:
+        m = meshio.read(path)
+    except Exception as exc:   # meshio raises many types; the user needs the file and the reason
+        raise MeshError(f"{path}: cannot read mesh ({exc})") from None
+    tris = [c.data for c in m.cells if c.type == "triangle"]
+    if not tris:
+        raise MeshError(f"{path}: no triangle cells (found {[c.type for c in m.cells]})")
+    triangles = np.concatenate(tris).astype(np.int64)
+    nodes = np.asarray(m.points)[:, :2]
+    area = triangle_areas(nodes, triangles)
+    flip = area < 0
+    triangles[flip] = triangles[flip][:, [0, 2, 1]]
+    sets = {name: np.asarray(v, dtype=np.int64) for name, v in getattr(m, "point_sets", {}).items()}
+    sets["all"] = np.arange(len(nodes))
+    try:
+        return TriMesh(nodes=nodes, triangles=triangles, node_sets=sets)
+    except MeshError as exc:
+        raise MeshError(f"{path}: {exc}") from None

@@ -1,0 +1,177 @@
+"""Explicit dynamics of an ES-PIM solid (NUMERICS.md section 2).
+
+Central difference with lumped mass: v^{n+1/2} = v^{n-1/2} + dt (f_ext - f_int - c m v)/m,
+u^{n+1} = u^n + dt v^{n+1/2}. `advance(dt, f_ext)` covers dt in equal substeps no longer than
+`safety x critical_dt`, so the coupling can call it once per fluid step.
+
+Stable step: NUMERICS.md bounds it by 0.9 l_min / c_d. We compute instead the critical step of the
+linearised mesh itself, 2 / omega_max with omega_max^2 the largest eigenvalue of M^-1 K on the free
+dofs (scipy eigsh), and step at 0.9 of it. tests/solid/test_dynamics.py shows 1.1 x critical_dt
+diverges and 0.9 x stays bounded; the l_min bound is reported beside it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import eigsh
+
+from .espim import (Material, SmoothingDomains, domain_von_mises, edge_smoothing_domains, espim_stiffness,
+                    internal_forces, lumped_masses, tangent_stiffness)
+from .mesh import TriMesh
+
+
+class SolidStepError(RuntimeError):
+    """A solid step that cannot be taken (dt above the stable limit, inverted element)."""
+
+    def __init__(self, cause: str, message: str):
+        super().__init__(message)
+        self.cause = cause
+
+
+@dataclass
+class ElasticSolid:
+    mesh: TriMesh
+    material: Material
+    fixed_nodes: np.ndarray                 # nodes held at the carrier's rigid motion
+    damping_per_s: float = 0.0              # mass-proportional damping c
+    safety: float = 0.9
+    carrier_velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    domains: SmoothingDomains = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.domains = edge_smoothing_domains(self.mesh)
+        self.lam, self.mu = self.material.lame
+        n = len(self.mesh.nodes)
+        self.mass = lumped_masses(self.mesh, self.material.density_kg_per_m3)
+        self.u = np.zeros((n, 2))          # displacement from the reference position [m]
+        self.v = np.zeros((n, 2))          # velocity, staggered half a step [m/s]
+        self.f_int = np.zeros((n, 2))
+        self.t = 0.0
+        self.fixed_nodes = np.asarray(self.fixed_nodes, dtype=np.int64)
+        self.free = np.ones(n, bool)
+        self.free[self.fixed_nodes] = False
+        self.strain_energy = internal_forces(self.u, self.domains.nodes, self.domains.gradients,
+                                             self.domains.areas, self.lam, self.mu, self.f_int)
+        self.critical_dt = self._critical_dt()
+        self.substeps_last = 0
+        self.external_work = 0.0
+        self._started = False
+
+    # -- stability -------------------------------------------------------------------------
+    def length_bound_dt(self) -> float:
+        """NUMERICS.md bound 0.9 l_min / c_d, for comparison."""
+        return 0.9 * self.mesh.smallest_height() / self.material.dilatational_wave_speed
+
+    def _critical_dt(self) -> float:
+        K = espim_stiffness(self.mesh, self.domains, self.material)
+        free_dofs = np.flatnonzero(np.repeat(self.free, 2))
+        Kf = K[free_dofs][:, free_dofs]
+        m = np.repeat(self.mass, 2)[free_dofs]
+        s = sp.diags(1.0 / np.sqrt(m))
+        A = (s @ Kf @ s).tocsc()
+        w2 = eigsh(A, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0]
+        return 2.0 / math.sqrt(w2)
+
+    @property
+    def stable_dt(self) -> float:
+        return self.safety * self.critical_dt
+
+    # -- stepping --------------------------------------------------------------------------
+    def carrier_displacement(self, t: float) -> np.ndarray:
+        return self.carrier_velocity * t
+
+    def _forces(self) -> None:
+        self.strain_energy = internal_forces(self.u, self.domains.nodes, self.domains.gradients,
+                                             self.domains.areas, self.lam, self.mu, self.f_int)
+
+    def step(self, h: float, f_ext: np.ndarray) -> None:
+        """One central-difference step of size h (no stability check)."""
+        m = self.mass[:, None]
+        if not self._started:               # v^{1/2} = v^0 + h/2 a^0
+            a0 = (f_ext - self.f_int - self.damping_per_s * m * self.v) / m
+            self.v[self.free] += 0.5 * h * a0[self.free]
+            self._started = True
+            v_half = self.v
+        else:
+            a = (f_ext - self.f_int) / m
+            if self.damping_per_s > 0.0:      # c m v at mid-step: semi-implicit, unconditionally stable
+                self.v = ((1.0 - 0.5 * h * self.damping_per_s) * self.v + h * a) / (1.0 + 0.5 * h * self.damping_per_s)
+            else:
+                self.v += h * a
+            v_half = self.v
+        v_half[~self.free] = self.carrier_velocity
+        du = h * v_half
+        self.external_work += float(np.sum(f_ext * du))
+        self.u += du
+        self.t += h
+        self._forces()
+
+    def advance(self, dt: float, f_ext: np.ndarray, max_substep: float | None = None) -> int:
+        """Advance by dt with the external nodal forces held; returns the number of substeps."""
+        limit = self.stable_dt if max_substep is None else max_substep
+        n = max(1, math.ceil(dt / limit - 1e-9))
+        h = dt / n
+        for _ in range(n):
+            self.step(h, f_ext)
+        self.substeps_last = n
+        return n
+
+    # -- observed quantities ---------------------------------------------------------------
+    @property
+    def kinetic_energy(self) -> float:
+        return 0.5 * float(np.sum(self.mass[:, None] * self.v ** 2))
+
+    def positions(self) -> np.ndarray:
+        return self.mesh.nodes + self.u
+
+    def smallest_jacobian(self) -> float:
+        x = self.positions()[self.mesh.triangles]
+        X = self.mesh.nodes[self.mesh.triangles]
+        cur = (x[:, 1, 0] - x[:, 0, 0]) * (x[:, 2, 1] - x[:, 0, 1]) - (x[:, 2, 0] - x[:, 0, 0]) * (x[:, 1, 1] - x[:, 0, 1])
+        ref = (X[:, 1, 0] - X[:, 0, 0]) * (X[:, 2, 1] - X[:, 0, 1]) - (X[:, 2, 0] - X[:, 0, 0]) * (X[:, 1, 1] - X[:, 0, 1])
+        return float((cur / ref).min())
+
+    def nodal_von_mises(self) -> np.ndarray:
+        """Von Mises stress at the nodes: area-weighted mean of the adjacent smoothing domains [Pa]."""
+        d = self.domains
+        per_domain = np.empty(len(d.areas))
+        domain_von_mises(self.u, d.nodes, d.gradients, self.lam, self.mu, self.material.plane == "strain", per_domain)
+        num = np.zeros(len(self.mesh.nodes))
+        den = np.zeros(len(self.mesh.nodes))
+        for s in range(4):
+            nodes = d.nodes[:, s]
+            ok = nodes >= 0
+            np.add.at(num, nodes[ok], per_domain[ok] * d.areas[ok])
+            np.add.at(den, nodes[ok], d.areas[ok])
+        return num / np.maximum(den, 1e-300)
+
+
+def solve_static(solid: ElasticSolid, f_ext: np.ndarray, load_steps: int = 10, tol: float = 1e-8,
+                 max_iterations: int = 30) -> np.ndarray:
+    """Static equilibrium f_int(u) = f_ext (dead load) with the fixed nodes held: Newton with the
+    consistent tangent over `load_steps` equal load increments. Used by tests and static checks."""
+    from scipy.sparse.linalg import spsolve
+
+    d = solid.domains
+    free_dofs = np.flatnonzero(np.repeat(solid.free, 2))
+    u = np.zeros((len(solid.mesh.nodes), 2))
+    f_int = np.zeros_like(u)
+    scale = np.abs(f_ext).max()
+    for step in range(1, load_steps + 1):
+        load = step / load_steps * f_ext
+        for _ in range(max_iterations):
+            internal_forces(u, d.nodes, d.gradients, d.areas, solid.lam, solid.mu, f_int)
+            r = (load - f_int).ravel()[free_dofs]
+            if np.abs(r).max() <= tol * scale:
+                break
+            K = tangent_stiffness(solid.mesh, d, solid.material, u)
+            du = spsolve(K[free_dofs][:, free_dofs].tocsc(), r)
+            u.ravel()[free_dofs] += du
+        else:
+            raise SolidStepError("static_no_convergence", f"Newton did not converge at load step {step}: "
+                                 f"residual {np.abs(r).max() / scale:.3g} of the load")
+    return u
