@@ -50,8 +50,8 @@ def constant_velocity_wedge(tmp_path_factory):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "bar not met: the SPH force (1 ms running mean) is 8-23 % below generalized Wagner for "
-    "0.3 <= c/b <= 0.9 at dx = 0.005 m, worst 0.77 at c/b = 0.37; 25-30 % below at dx = 0.01 m "
+    "bar not met: the SPH force (1 ms running mean) is 6-25 % below generalized Wagner for "
+    "0.3 <= c/b <= 0.9 at dx = 0.005 m, worst 0.75 near c/b = 0.37; up to 31 % below at dx = 0.01 m "
     "(VALIDATION.md, 'Rigid wedge')"))
 def test_constant_velocity_wedge_force_follows_generalized_wagner(constant_velocity_wedge):
     _, result, h = constant_velocity_wedge

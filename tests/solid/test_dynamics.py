@@ -106,3 +106,22 @@ def test_advance_subcycles_at_the_stable_step():
     solid = ElasticSolid(mesh=mesh, material=Material(RHO, E, NU), fixed_nodes=mesh.node_sets["left_end"])
     n = solid.advance(10.5 * solid.stable_dt, np.zeros_like(solid.u))
     assert n == 11 and solid.t == pytest.approx(10.5 * solid.stable_dt)
+
+
+def test_a_plate_riding_a_carrier_translates_rigidly_with_zero_deflection(tmp_path):
+    loaded = load_case(CASES / "clamped_plate_vibration.yaml", [
+        "solids.0.loads=[]", "solids.0.carrier_velocity_m_per_s=[0.0, -30.0]", "time.end_time_s=0.001",
+        "output.field_interval_s=0.0005", "discretisation.dx_m=0.01"])
+    result = run_case(loaded, tmp_path)
+    h = read_probe_csv(tmp_path / "probes.csv")
+    assert result.completed
+    assert np.abs(h["mid_deflection_m"]).max() < 1e-9          # relative to the carrier: nothing
+    import meshio
+    with meshio.xdmf.TimeSeriesReader(tmp_path / "solid.xdmf") as reader:
+        points, cells = reader.read_points_cells()
+        assert cells[0].type == "triangle" and reader.num_steps == 3
+        t, data, _ = reader.read_data(2)
+        assert t == pytest.approx(0.001)
+        # the whole plate moved 30 mm down with its supports
+        assert data["displacement_m"][:, 1] == pytest.approx(-0.03, abs=1e-9)
+        assert set(data) == {"displacement_m", "velocity_m_per_s", "von_mises_Pa"}

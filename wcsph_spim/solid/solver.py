@@ -49,6 +49,7 @@ class ElasticSolid:
         self.mass = lumped_masses(self.mesh, self.material.density_kg_per_m3)
         self.u = np.zeros((n, 2))          # displacement from the reference position [m]
         self.v = np.zeros((n, 2))          # velocity, staggered half a step [m/s]
+        self.v[:] = self.carrier_velocity  # the whole solid starts moving with its carrier
         self.f_int = np.zeros((n, 2))
         self.t = 0.0
         self.fixed_nodes = np.asarray(self.fixed_nodes, dtype=np.int64)
