@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, FluidMomentumProbe, FrontProbe,
-                          ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, TankForceProbe)
+                          ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, SolidPressureProbe,
+                          TankForceProbe)
 from .fluid.solver import FluidSolver
 from .scene import Scene
 
@@ -138,6 +139,20 @@ class DeflectionValue:
 
 
 @dataclass
+class SolidPressureValue:
+    """Dummy pressure of an elastic solid at a surface point, linear along a boundary segment [Pa]."""
+
+    columns: list[str]
+    elastic: object
+    nodes: np.ndarray
+    weights: np.ndarray
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        p = solver.state.p[self.elastic.start + self.nodes]
+        return [float(self.weights @ p)]
+
+
+@dataclass
 class SolidEnergyValue:
     columns: list[str]
     body: object
@@ -151,7 +166,8 @@ def build_probes(scene: Scene) -> list:
     """Only the probes the case declares; pressure points are batched into one kernel call."""
     case = scene.case
     bodies = {b.name: b for b in scene.bodies}
-    solids = {s.name: s for s in scene.solids}
+    solids = {s.name: s for s in scene.solids} | {e.name: e.body for e in scene.elastic}
+    elastic = {e.name: e for e in scene.elastic}
     probes: list = []
     pressure = [p for p in case.probes if isinstance(p, PressureProbe)]
     if pressure:
@@ -185,6 +201,10 @@ def build_probes(scene: Scene) -> list:
             direction = np.asarray(p.direction, dtype=np.float64)
             probes.append(DeflectionValue(columns=p.columns, body=body, nodes=nodes, weights=weights,
                                           direction=direction / np.linalg.norm(direction)))
+        elif isinstance(p, SolidPressureProbe):
+            e = elastic[p.solid]
+            nodes, weights = e.body.surface_point(p.x_m, p.y_m, e.segments)
+            probes.append(SolidPressureValue(columns=p.columns, elastic=e, nodes=nodes, weights=weights))
         elif isinstance(p, SolidEnergyProbe):
             probes.append(SolidEnergyValue(columns=p.columns, body=solids[p.solid]))
     return probes

@@ -82,6 +82,15 @@ def solid_summary(body, stats) -> dict:
             "max_substeps_per_step": stats.max_solid_substeps, "min_det_F": stats.min_jacobian}
 
 
+def momentum_check(e) -> dict:
+    """The impulse the fluid exerts on an elastic body (pairwise, as the fluid feels it) beside the
+    impulse of the pressure tractions the solid received (NUMERICS.md section 3, step 5)."""
+    felt, received = e.impulse_from_fluid, e.impulse_received
+    scale = float(np.linalg.norm(felt))
+    return {"impulse_from_fluid_N_s_per_m": felt.tolist(), "impulse_received_N_s_per_m": received.tolist(),
+            "momentum_mismatch": float(np.linalg.norm(received - felt) / scale) if scale > 0 else None}
+
+
 def run_case(loaded: LoadedCase, out_dir: Path,
              progress: Callable[[float, int], None] | None = None) -> RunResult:
     case = loaded.case
@@ -107,8 +116,9 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         if solver is not None:
             field_writer = ParticleFieldWriter(out_dir)
             observers.append(FieldRecorder(field_writer, case.output.field_interval_s, offset))
-        for body in scene.solids:
-            stem = "solid" if len(scene.solids) == 1 else f"solid_{body.name}"
+        all_solids = scene.solids + [e.body for e in scene.elastic]
+        for body in all_solids:
+            stem = "solid" if len(all_solids) == 1 else f"solid_{body.name}"
             writer = SolidFieldWriter(out_dir, body.mesh.nodes, body.mesh.triangles, stem)
             solid_writers.append((writer, body))
             observers.append(FieldRecorder(writer, case.output.field_interval_s, offset,
@@ -116,7 +126,7 @@ def run_case(loaded: LoadedCase, out_dir: Path,
 
     loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
                     fixed_dt_s=case.time.fixed_dt_s, sample_interval_s=case.output.probe_interval_s,
-                    observers=observers, bodies=scene.bodies, solids=scene.solids,
+                    observers=observers, bodies=scene.bodies, solids=scene.solids, elastic=scene.elastic,
                     reorder_interval_steps=case.time.reorder_interval_steps,
                     progress=progress,
                     track_impulse=any(p.kind == "impulse" for p in case.probes))
@@ -152,7 +162,9 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         "dt_min_s": stats.dt_min_s if stats.steps else None,
         "dt_max_s": stats.dt_max_s if stats.steps else None,
         **(fluid_summary(scene, solver, stats) if solver is not None else {}),
-        **({"solids": [solid_summary(b, stats) for b in scene.solids]} if scene.solids else {}),
+        **({"solids": [solid_summary(b, stats) for b in scene.solids]
+                       + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
+           if scene.solids or scene.elastic else {}),
         "warnings": list(loaded.warnings),
         "errors": reference_errors(loaded, out_dir / "probes.csv") if csv.rows > 1 else [],
     }

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .analysis.reference import read_reference_csv
 from .bodies.geometry import body_fitted_shell, distance_to_boundary, point_in_polygon
@@ -19,6 +20,7 @@ from .case.body_schema import Body
 from .case.schema import Case
 from .solid.body import SolidBody
 from .state import ParticleState
+from .coupling import ElasticBody
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,8 @@ class Scene:
     domain: tuple[float, float, float, float] | None   # x_min, x_max, y_min, y_max a particle may reach
     bodies: list[RigidBody]
     first_contact_s: float             # simulated time at which the first body touches the water
-    solids: list[SolidBody]
+    solids: list[SolidBody]            # solids alone (no fluid): advanced with their own loads
+    elastic: list = None               # ElasticBody: solids coupled with the fluid
 
 
 def lattice(x_min: float, x_max: float, y_min: float, y_max: float, dx: float) -> tuple[np.ndarray, np.ndarray]:
@@ -73,6 +76,24 @@ def tank_dummies(case: Case) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
 
 
+def inside_mesh(px: np.ndarray, py: np.ndarray, mesh) -> np.ndarray:
+    """Points inside any triangle of a mesh (reference configuration)."""
+    inside = np.zeros(px.shape, bool)
+    lo, hi = mesh.nodes.min(axis=0), mesh.nodes.max(axis=0)
+    near = np.flatnonzero((px >= lo[0]) & (px <= hi[0]) & (py >= lo[1]) & (py <= hi[1]))
+    if near.size == 0:
+        return inside
+    qx, qy = px[near], py[near]
+    hit = np.zeros(near.size, bool)
+    for tri in mesh.nodes[mesh.triangles]:
+        a, b = tri.min(axis=0), tri.max(axis=0)
+        cand = np.flatnonzero((qx >= a[0]) & (qx <= b[0]) & (qy >= a[1]) & (qy <= b[1]) & ~hit)
+        if cand.size:
+            hit[cand] = point_in_polygon(qx[cand], qy[cand], tri)
+    inside[near] = hit
+    return inside
+
+
 def build_motion(body: Body, x0: float, y0: float, case: Case, case_dir: Path | None):
     m = body.motion
     if m.kind == "free_fall":
@@ -85,16 +106,15 @@ def build_motion(body: Body, x0: float, y0: float, case: Case, case_dir: Path | 
 
 
 def build_scene(case: Case, case_dir: Path | None = None) -> Scene:
-    solids = [SolidBody.build(spec, case.discretisation.dx_m, case_dir) for spec in case.solids]
+    level = case.still_water_level_m if case.fluid is not None else 0.0
+    solids = [SolidBody.build(spec, case.discretisation.dx_m, case_dir, level) for spec in case.solids]
     if case.fluid is None:
         return Scene(case=case, params=None, initial=None, group_names=[], solid_boxes=None, domain=None,
-                     bodies=[], first_contact_s=0.0, solids=solids)
-    scene = build_fluid_scene(case, case_dir)
-    scene.solids = solids
-    return scene
+                     bodies=[], first_contact_s=0.0, solids=solids, elastic=[])
+    return build_fluid_scene(case, case_dir, solids)
 
 
-def build_fluid_scene(case: Case, case_dir: Path | None) -> Scene:
+def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]) -> Scene:
     f = case.fluid
     d = case.discretisation
     dx, h = d.dx_m, d.h_m
@@ -130,6 +150,15 @@ def build_fluid_scene(case: Case, case_dir: Path | None) -> Scene:
         fx, fy, frho, fp = fx[keep], fy[keep], frho[keep], fp[keep]
         body_parts.append((body, verts, x0, y0, lx, ly))
 
+    # elastic solids: their mesh nodes are dummy particles, each standing for a cell of size s, so
+    # the fluid's wall lies s/2 outside the boundary nodes; water inside a solid, or closer than
+    # (s + dx)/2 to a node, is removed
+    for solid in solids:
+        reach = 0.5 * (solid.node_spacing + dx) * (1.0 - 1e-6)
+        near, _ = cKDTree(solid.mesh.nodes).query(np.column_stack([fx, fy]), distance_upper_bound=reach)
+        keep = ~np.isfinite(near) & ~inside_mesh(fx, fy, solid.mesh)
+        fx, fy, frho, fp = fx[keep], fy[keep], frho[keep], fp[keep]
+
     wx, wy = tank_dummies(case)
     n_fluid = fx.size
     xs, ys, groups = [fx, wx], [fy, wy], [np.full(n_fluid, -1, np.int32), np.zeros(wx.size, np.int32)]
@@ -145,6 +174,20 @@ def build_fluid_scene(case: Case, case_dir: Path | None) -> Scene:
         start += lx.size
         t_contact = motion.first_contact_time(body.start_gap_m, g)
         first_contact = t_contact if first_contact == 0.0 else min(first_contact, t_contact)
+    elastic = []
+    for solid in solids:
+        gap = solid.spec.start_gap_m
+        if gap is not None and solid.spec.carrier_velocity_m_per_s[1] < 0.0:
+            t_contact = gap / -solid.spec.carrier_velocity_m_per_s[1]
+            first_contact = t_contact if first_contact == 0.0 else min(first_contact, t_contact)
+    for group, solid in enumerate(solids, start=len(bodies) + 1):
+        n_nodes = len(solid.mesh.nodes)
+        elastic.append(ElasticBody(body=solid, group=group, start=start, stop=start + n_nodes,
+                                   gravity_m_per_s2=solid.spec.gravity_m_per_s2))
+        xs.append(solid.mesh.nodes[:, 0].copy())
+        ys.append(solid.mesh.nodes[:, 1].copy())
+        groups.append(np.full(n_nodes, group, np.int32))
+        start += n_nodes
     x = np.concatenate(xs)
     y = np.concatenate(ys)
     n_dummy = x.size - n_fluid
@@ -155,6 +198,10 @@ def build_fluid_scene(case: Case, case_dir: Path | None) -> Scene:
     # mass from the lattice volume dx^2 and the initial density, so a particle starts at rest
     initial.mass[:n_fluid] = frho * dx * dx
     for body in bodies:
+        body.place(initial)
+    for body in elastic:
+        # a node stands for the area of its mesh cell, s^2
+        initial.mass[body.start:body.stop] = rho0 * body.body.node_spacing ** 2
         body.place(initial)
 
     t = case.tank
@@ -169,5 +216,6 @@ def build_fluid_scene(case: Case, case_dir: Path | None) -> Scene:
     height = t.y_max_m - t.y_min_m
     domain = (t.x_min_m - thick - 2 * h, t.x_max_m + thick + 2 * h,
               t.y_min_m - thick - 2 * h, t.y_max_m + max(height, 1.0))
-    return Scene(case=case, params=params, initial=initial, group_names=["tank"] + [b.name for b in bodies],
-                 solid_boxes=solid_boxes, domain=domain, bodies=bodies, first_contact_s=first_contact, solids=[])
+    names = ["tank"] + [b.name for b in bodies] + [b.name for b in elastic]
+    return Scene(case=case, params=params, initial=initial, group_names=names, solid_boxes=solid_boxes,
+                 domain=domain, bodies=bodies, first_contact_s=first_contact, solids=[], elastic=elastic)

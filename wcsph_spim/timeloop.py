@@ -47,7 +47,8 @@ class TimeLoop:
     sample_interval_s: float
     observers: list[Observer] = field(default_factory=list)
     bodies: list = field(default_factory=list)          # RigidBody; moved at every fluid stage
-    solids: list = field(default_factory=list)          # SolidBody; advanced once a step
+    solids: list = field(default_factory=list)          # SolidBody alone; advanced once a step
+    elastic: list = field(default_factory=list)         # ElasticBody, coupled with the fluid
     reorder_interval_steps: int = 25
     density_deviation_limit: float = 0.2
     dt_floor_s: float = 1e-12
@@ -59,6 +60,10 @@ class TimeLoop:
         groups = self.solver.rates.group_accel.shape[1] if self.solver is not None else 0
         self.group_impulse = np.zeros((groups, 2))
         self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
+        self._elastic_loads = [np.zeros_like(e.body.solver.u) for e in self.elastic]
+
+    def _all_solids(self):
+        return list(self.solids) + [e.body for e in self.elastic]
 
     @property
     def t_s(self) -> float:
@@ -78,7 +83,7 @@ class TimeLoop:
             if deviation > self.density_deviation_limit:
                 raise SimulationError("density_deviation", f"|rho - rho0|/rho0 = {deviation:.3g} off the free "
                                       f"surface exceeds {self.density_deviation_limit:g} at t = {t:.6g} s, step {step}")
-        for body in self.solids:
+        for body in self._all_solids():
             u = body.solver.u
             if not np.all(np.isfinite(u)):
                 node = int(np.flatnonzero(~np.isfinite(u).all(axis=1))[0])
@@ -87,7 +92,7 @@ class TimeLoop:
 
     def _check_at_sample(self, step: int) -> None:
         t = self.stats.t_s
-        for body in self.solids:
+        for body in self._all_solids():
             j = body.solver.smallest_jacobian()
             self.stats.min_jacobian = min(self.stats.min_jacobian, j)
             if j <= 0.0:
@@ -98,6 +103,7 @@ class TimeLoop:
         s = self.solver.state
         checks = [("a tank wall",) + tuple(self.solver.penetrations())]
         checks += [(f"body '{b.name}'",) + tuple(b.penetrations(s, self.solver.params.dx)) for b in self.bodies]
+        checks += [(f"solid '{e.name}'",) + tuple(e.penetrations(s, self.solver.grid)) for e in self.elastic]
         total = sum(c[1] for c in checks)
         self.stats.max_penetrations = max(self.stats.max_penetrations, total)
         for where, count, first in checks:
@@ -121,10 +127,12 @@ class TimeLoop:
         solver.update_from_level_n(0.5 * dt)      # predictor: phi^n + dt/2 F(phi^n)
         self._advance_bodies(t_n, 0.5 * dt, forces)
         solver.evaluate()                         # F(phi^{n+1/2})
-        if self.bodies or self.track_impulse:
+        if self.bodies or self.track_impulse or self.elastic:
             forces = solver.group_forces()
         if self.track_impulse:
             self.group_impulse += dt * forces     # what the update below applies, exactly
+        for e in self.elastic:
+            e.impulse_from_fluid += dt * forces[e.group]
         solver.update_from_level_n(dt)            # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
         self._advance_bodies(t_n, dt, forces)
 
@@ -133,6 +141,13 @@ class TimeLoop:
             body.external_forces(t_n, load)
             substeps = body.solver.advance(dt, load)
             self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
+        for e, load in zip(self.elastic, self._elastic_loads):
+            # the dummy pressures of the last fluid evaluation (t_n + dt/2) -> tractions, held over dt
+            e.loads(t_n, self.solver.state, load)
+            e.impulse_received += dt * e._traction.sum(axis=0)
+            substeps = e.body.solver.advance(dt, load)
+            self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
+            e.place(self.solver.state)
 
     def _stable_dt(self) -> float:
         if self.fixed_dt_s is not None:
@@ -140,7 +155,7 @@ class TimeLoop:
         if self.solver is not None:
             body_speed = max((b.speed for b in self.bodies), default=0.0)
             return self.solver.stable_dt(self.cfl, body_speed)
-        return min(s.solver.stable_dt for s in self.solids)
+        return min(s.solver.stable_dt for s in self._all_solids())
 
     def _sample(self) -> None:
         for obs in self.observers:
@@ -192,10 +207,10 @@ class TimeLoop:
                     n_samples += 1
                     if abs(stats.t_s - next_sample) <= eps:
                         stats.t_s = next_sample   # remove round-off so samples fall on the grid
-                    self._check_at_sample(step)
                     if solver is not None:
                         solver.evaluate()         # probes read pressures and the cell list of this state
                         rates_current = True
+                    self._check_at_sample(step)
                     self._sample()
                     next_sample = (n_samples + 1) * self.sample_interval_s
                 if self.progress is not None:

@@ -31,3 +31,16 @@ def test_unreadable_or_triangle_free_mesh_is_named(tmp_path):
     meshio.write(path, meshio.Mesh(np.zeros((2, 3)) + [[0, 0, 0], [1, 0, 0]], [("line", np.array([[0, 1]]))]))
     with pytest.raises(MeshError, match="lines.vtu: no triangle cells"):
         read_mesh(path)
+
+
+def test_wedge_plates_have_the_case_3_outer_surface_and_inboard_thickness():
+    from wcsph_spim.solid.mesh import wedge_plates
+    m = wedge_plates(10.0, 0.6093, 0.04, 0.01)
+    tan = np.tan(np.radians(10.0))
+    outer = m.nodes[m.node_sets["outer_face"]]
+    assert np.abs(outer[:, 1] - np.abs(outer[:, 0]) * tan).max() < 1e-12
+    inner = m.nodes[m.node_sets["inner_face"]]
+    assert (inner[:, 1] > np.abs(inner[:, 0]) * tan).all()          # thickness above the outer surface
+    assert np.abs(outer[:, 0]).max() == pytest.approx(0.6093 * np.cos(np.radians(10.0)))   # chine at x = 0.6
+    assert m.areas.sum() == pytest.approx(2 * 0.6093 * 0.04, rel=1e-12)
+    assert len(m.node_sets["keel_band"]) == 2 * 2 * 5              # two columns of 5 nodes, both plates

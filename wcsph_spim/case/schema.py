@@ -189,6 +189,20 @@ class DeflectionProbe(ProbeBase):
         return f"{self.name}_deflection_m"
 
 
+class SolidPressureProbe(ProbeBase):
+    """Dummy (wall) pressure at a point of an elastic solid's surface, interpolated along the
+    nearest boundary segment of the reference mesh; it moves with the deformed surface [Pa]."""
+
+    kind: Literal["solid_pressure"]
+    solid: str = Field(description="name of the solid")
+    x_m: float = Field(description="point x on the undeformed surface [m]", ge=-1e3, le=1e3)
+    y_m: float = Field(description="point y on the undeformed surface [m]", ge=-1e3, le=1e3)
+
+    @property
+    def column(self) -> str:
+        return f"{self.name}_pressure_Pa"
+
+
 class SolidEnergyProbe(ProbeBase):
     """Kinetic and strain energy of a solid, and the work done on it by external forces [J/m]."""
 
@@ -226,7 +240,8 @@ class BodyPressureProbe(ProbeBase):
 
 
 Probe = Annotated[Union[PressureProbe, FrontProbe, KineticEnergyProbe, FluidMomentumProbe, TankForceProbe,
-                        ImpulseProbe, BodyMotionProbe, BodyPressureProbe, DeflectionProbe, SolidEnergyProbe],
+                        ImpulseProbe, BodyMotionProbe, BodyPressureProbe, DeflectionProbe, SolidEnergyProbe,
+                        SolidPressureProbe],
                   Field(discriminator="kind")]
 
 
@@ -272,9 +287,6 @@ class Case(Strict):
             raise ValueError("a case needs fluid and tank, or at least one solid")
         if self.fluid is None and self.bodies:
             raise ValueError("rigid bodies need fluid and tank")
-        if self.fluid is not None and self.solids:
-            raise ValueError("solids together with fluid need the two-way coupling, which this version "
-                             "does not have yet: run a solid on its own (no fluid, no tank)")
         solid_names = [s.name for s in self.solids]
         if len(set(solid_names)) != len(solid_names):
             raise ValueError(f"solids: names must be unique, got {solid_names}")

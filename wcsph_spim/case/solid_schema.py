@@ -23,6 +23,20 @@ class PlateMesh(Strict):
                                             gt=0.0, le=1.0)
 
 
+class WedgePlatesMesh(Strict):
+    """Two plates meeting at the keel (case 3): outer surface y = |x| tan(deadrise) above the keel,
+    thickness inboard. Node sets: keel, chine, keel_band, chine_band (within one spacing of those
+    sections), outer_face, inner_face, all, and each plate's sets as right_* / left_*."""
+
+    kind: Literal["wedge_plates"]
+    deadrise_deg: float = Field(description="deadrise angle [deg]", gt=0.0, lt=80.0)
+    plate_length_m: float = Field(description="length of each plate along its slope [m]", gt=0.0, le=100.0)
+    thickness_m: float = Field(description="plate thickness [m]", gt=0.0, le=10.0)
+    keel_m: tuple[float, float] = Field((0.0, 0.0), description="keel position (outer surface) [m]")
+    node_spacing_m: Optional[float] = Field(None, description="node spacing [m]; default discretisation.dx_m",
+                                            gt=0.0, le=1.0)
+
+
 class FileMesh(Strict):
     """Any triangle mesh meshio reads; named node sets from the file's point sets."""
 
@@ -30,7 +44,7 @@ class FileMesh(Strict):
     path: str = Field(description="mesh file, relative to the case file (.msh, .vtu, .xdmf, ...)")
 
 
-Mesh = Annotated[Union[PlateMesh, FileMesh], Field(discriminator="kind")]
+Mesh = Annotated[Union[PlateMesh, WedgePlatesMesh, FileMesh], Field(discriminator="kind")]
 
 
 class SolidMaterial(Strict):
@@ -78,3 +92,9 @@ class Solid(Strict):
     carrier_velocity_m_per_s: tuple[float, float] = Field(
         (0.0, 0.0), description="constant velocity of the rigid carrier the supports ride on [m/s]")
     damping_per_s: float = Field(0.0, description="mass-proportional damping c [1/s]; 0 for none", ge=0.0, le=1e6)
+    start_gap_m: Optional[float] = Field(
+        None, description="with fluid: lift or lower the mesh so that the fluid's wall, half a node "
+        "spacing outside the lowest node, starts this high above the still water [m]; time_s then counts "
+        "from first contact. Null keeps the mesh where it is", ge=0.0, le=100.0)
+    gravity_m_per_s2: float = Field(0.0, description="gravity on the solid's own mass, along -y [m/s^2]; "
+                                    "0 leaves it weightless", ge=0.0, le=100.0)

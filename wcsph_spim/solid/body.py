@@ -10,7 +10,7 @@ import numpy as np
 
 from ..case.solid_schema import PointLoad, PressureLoad, Solid
 from .espim import Material
-from .mesh import MeshError, TriMesh, plate, read_mesh
+from .mesh import MeshError, TriMesh, plate, read_mesh, wedge_plates
 from .solver import ElasticSolid
 
 
@@ -18,18 +18,21 @@ def build_mesh(solid: Solid, dx: float, case_dir: Path | None) -> TriMesh:
     m = solid.mesh
     if m.kind == "plate":
         return plate(m.length_m, m.thickness_m, m.node_spacing_m or dx, m.inclination_deg, m.origin_m)
+    if m.kind == "wedge_plates":
+        return wedge_plates(m.deadrise_deg, m.plate_length_m, m.thickness_m, m.node_spacing_m or dx, m.keel_m)
     return read_mesh((case_dir or Path.cwd()) / m.path)
 
 
-def face_forces(positions: np.ndarray, segments: np.ndarray, pressure: float, out: np.ndarray) -> None:
-    """Follower pressure on boundary segments (solid on their left): f = -p n L / 2 to each end
-    node, n the deformed outward normal and L the deformed length (NUMERICS.md section 3)."""
+def face_forces(positions: np.ndarray, segments: np.ndarray, pressure, out: np.ndarray) -> None:
+    """Follower pressure (one value, or one per segment) on boundary segments (solid on their left):
+    f = -p n L / 2 to each end node, n the deformed outward normal, L the deformed length
+    (NUMERICS.md section 3)."""
     a = positions[segments[:, 0]]
     b = positions[segments[:, 1]]
     e = b - a
     # outward normal times length: the right-hand side of a segment with the solid on its left
     n_len = np.column_stack([e[:, 1], -e[:, 0]])
-    f = -0.5 * pressure * n_len
+    f = -0.5 * np.reshape(pressure, (-1, 1)) * n_len
     np.add.at(out, segments[:, 0], f)
     np.add.at(out, segments[:, 1], f)
 
@@ -41,9 +44,18 @@ class SolidBody:
     mesh: TriMesh
     solver: ElasticSolid
 
+    @property
+    def node_spacing(self) -> float:
+        """s, with s^2 = 2 x mean triangle area (the cell size of a structured mesh) [m]."""
+        return float(np.sqrt(2.0 * self.mesh.areas.mean()))
+
     @classmethod
-    def build(cls, spec: Solid, dx: float, case_dir: Path | None) -> "SolidBody":
+    def build(cls, spec: Solid, dx: float, case_dir: Path | None, water_level: float = 0.0) -> "SolidBody":
         mesh = build_mesh(spec, dx, case_dir)
+        if spec.start_gap_m is not None:
+            # the fluid's wall lies s/2 below the lowest node: put it start_gap_m above the water
+            s = float(np.sqrt(2.0 * mesh.areas.mean()))
+            mesh.nodes[:, 1] += water_level + spec.start_gap_m + 0.5 * s - mesh.nodes[:, 1].min()
         for where, names in (("supports", [s.nodes for s in spec.supports]),
                              ("loads", [ld.nodes for ld in spec.loads if isinstance(ld, PointLoad)])):
             for name in names:
@@ -76,6 +88,16 @@ class SolidBody:
                 nodes = self.mesh.node_sets[ld.nodes]
                 out[nodes] += np.asarray(ld.force_N_per_m) / len(nodes)
         return out
+
+    def surface_point(self, x: float, y: float, segments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(two nodes, linear weights) of the reference boundary segment nearest the point."""
+        a = self.mesh.nodes[segments[:, 0]]
+        b = self.mesh.nodes[segments[:, 1]]
+        e = b - a
+        t = np.clip(((x - a[:, 0]) * e[:, 0] + (y - a[:, 1]) * e[:, 1]) / (e ** 2).sum(axis=1), 0.0, 1.0)
+        d = np.hypot(a[:, 0] + t * e[:, 0] - x, a[:, 1] + t * e[:, 1] - y)
+        k = int(np.argmin(d))
+        return segments[k], np.array([1.0 - t[k], t[k]])
 
     def locate(self, x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
         """(three nodes, barycentric weights) of the reference triangle holding the point."""

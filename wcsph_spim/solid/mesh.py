@@ -88,10 +88,49 @@ def plate(length: float, thickness: float, spacing: float, inclination_deg: floa
     idx = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
     bottom = np.stack([idx[0, :-1], idx[0, 1:]], axis=1)
     top = np.stack([idx[-1, 1:], idx[-1, :-1]], axis=1)
+    band = min(1, nx)     # nodes within one spacing of an end section
     sets = {"left_end": idx[:, 0], "right_end": idx[:, -1], "bottom_face": idx[0, :], "top_face": idx[-1, :],
-            "left_mid": idx[[ny // 2], 0], "right_mid": idx[[ny // 2], -1], "all": idx.ravel()}
+            "left_mid": idx[[ny // 2], 0], "right_mid": idx[[ny // 2], -1], "all": idx.ravel(),
+            "left_band": idx[:, : band + 1].ravel(), "right_band": idx[:, nx - band:].ravel()}
     return TriMesh(nodes=nodes, triangles=np.array(tris), node_sets=sets,
                    faces={"bottom_face": bottom, "top_face": top})
+
+
+def merge(parts: dict[str, TriMesh]) -> TriMesh:
+    """Meshes side by side in one TriMesh (no shared nodes); sets and faces get '<part>_' prefixes."""
+    nodes, tris, sets, faces, offset = [], [], {}, {}, 0
+    for name, m in parts.items():
+        nodes.append(m.nodes)
+        tris.append(m.triangles + offset)
+        sets.update({f"{name}_{k}": v + offset for k, v in m.node_sets.items()})
+        faces.update({f"{name}_{k}": v + offset for k, v in m.faces.items()})
+        offset += len(m.nodes)
+    sets["all"] = np.arange(offset)
+    return TriMesh(nodes=np.concatenate(nodes), triangles=np.concatenate(tris), node_sets=sets, faces=faces)
+
+
+def wedge_plates(deadrise_deg: float, plate_length: float, thickness: float, spacing: float,
+                 keel: tuple[float, float] = (0.0, 0.0)) -> TriMesh:
+    """The elastic wedge of case 3: two plates meeting at the keel, outer (wetted) surface
+    y = |x| tan(beta), thickness on the inner side. Sets, besides the prefixed plate sets: `keel`,
+    `chine` (end sections), `keel_band`, `chine_band` (within one spacing of them), `outer_face`,
+    `inner_face`; faces `outer_face`, `inner_face`."""
+    b = math.radians(deadrise_deg)
+    right = plate(plate_length, thickness, spacing, deadrise_deg, keel)
+    # the left plate runs from its chine down to the keel, so its left side (thickness) is inboard
+    chine_left = (keel[0] - plate_length * math.cos(b), keel[1] + plate_length * math.sin(b))
+    left = plate(plate_length, thickness, spacing, -deadrise_deg, chine_left)
+    m = merge({"right": right, "left": left})
+    s = m.node_sets
+    s["keel"] = np.concatenate([s["right_left_end"], s["left_right_end"]])
+    s["chine"] = np.concatenate([s["right_right_end"], s["left_left_end"]])
+    s["keel_band"] = np.concatenate([s["right_left_band"], s["left_right_band"]])
+    s["chine_band"] = np.concatenate([s["right_right_band"], s["left_left_band"]])
+    s["outer_face"] = np.concatenate([s["right_bottom_face"], s["left_bottom_face"]])
+    s["inner_face"] = np.concatenate([s["right_top_face"], s["left_top_face"]])
+    m.faces["outer_face"] = np.concatenate([m.faces["right_bottom_face"], m.faces["left_bottom_face"]])
+    m.faces["inner_face"] = np.concatenate([m.faces["right_top_face"], m.faces["left_top_face"]])
+    return m
 
 
 def read_mesh(path: Path) -> TriMesh:

@@ -51,6 +51,7 @@ class ElasticSolid:
         self.v = np.zeros((n, 2))          # velocity, staggered half a step [m/s]
         self.v[:] = self.carrier_velocity  # the whole solid starts moving with its carrier
         self.f_int = np.zeros((n, 2))
+        self.acceleration = np.zeros((n, 2))   # of the last step [m/s^2]
         self.t = 0.0
         self.fixed_nodes = np.asarray(self.fixed_nodes, dtype=np.int64)
         self.free = np.ones(n, bool)
@@ -94,9 +95,19 @@ class ElasticSolid:
         m = self.mass[:, None]
         if not self._started:               # v^{1/2} = v^0 + h/2 a^0
             a0 = (f_ext - self.f_int - self.damping_per_s * m * self.v) / m
+            a0[~self.free] = 0.0
             self.v[self.free] += 0.5 * h * a0[self.free]
-            self._started = True
+            self.acceleration[:] = a0
             v_half = self.v
+            self._v_previous = self.v.copy()
+            self._started = True
+            self.v[~self.free] = self.carrier_velocity
+            du = h * self.v
+            self.external_work += float(np.sum(f_ext * du))
+            self.u += du
+            self.t += h
+            self._forces()
+            return
         else:
             a = (f_ext - self.f_int) / m
             if self.damping_per_s > 0.0:      # c m v at mid-step: semi-implicit, unconditionally stable
@@ -105,6 +116,10 @@ class ElasticSolid:
                 self.v += h * a
             v_half = self.v
         v_half[~self.free] = self.carrier_velocity
+        if self._started:
+            np.subtract(v_half, self._v_previous, out=self.acceleration)
+            self.acceleration /= h
+        self._v_previous = v_half.copy()
         du = h * v_half
         self.external_work += float(np.sum(f_ext * du))
         self.u += du

@@ -1,0 +1,121 @@
+"""Two-way coupling of the fluid with an elastic solid through dummy particles (NUMERICS.md section 3).
+
+The solid's mesh nodes are the fluid's dummy particles of that body. Each fluid step:
+1. node positions and velocities -> dummy particles (held over both fluid stages);
+2. the fluid step (the dummy pressures come from Adami et al. 2012);
+3. dummy pressures -> follower tractions f_I = -sum_{boundary segments at I} p n L / 2 (deformed n, L),
+   with p the mean of the segment's two node pressures;
+4. the solid advances over the fluid step, sub-cycled at its own stable step, with that load held.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from .solid.body import SolidBody, face_forces
+from .solid.mesh import TriMesh
+from .state import ParticleState
+
+
+def boundary_segments(mesh: TriMesh) -> np.ndarray:
+    """Edges of exactly one triangle, oriented with the solid on their left (counter-clockwise)."""
+    t = mesh.triangles
+    directed = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+    key = np.sort(directed, axis=1)
+    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    return directed[counts[inverse.ravel()] == 1]
+
+
+@njit(cache=True)
+def count_inside_triangles(n_fluid, x, y, nodes_x, nodes_y, triangles, x0, y0, inv_cell, ncx, ncy,
+                           cell_of, cell_start, sorted_index):
+    """Fluid particles inside any deformed triangle of a solid: they have crossed its surface."""
+    count = 0
+    first = -1
+    for e in range(triangles.shape[0]):
+        a, b, c = triangles[e, 0], triangles[e, 1], triangles[e, 2]
+        xa, ya, xb, yb, xc, yc = nodes_x[a], nodes_y[a], nodes_x[b], nodes_y[b], nodes_x[c], nodes_y[c]
+        det = (xb - xa) * (yc - ya) - (xc - xa) * (yb - ya)
+        if det == 0.0:
+            continue
+        cx0 = max(int(np.floor((min(xa, xb, xc) - x0) * inv_cell)), 0)
+        cx1 = min(int(np.floor((max(xa, xb, xc) - x0) * inv_cell)), ncx - 1)
+        cy0 = max(int(np.floor((min(ya, yb, yc) - y0) * inv_cell)), 0)
+        cy1 = min(int(np.floor((max(ya, yb, yc) - y0) * inv_cell)), ncy - 1)
+        for cy in range(cy0, cy1 + 1):
+            for cx in range(cx0, cx1 + 1):
+                cc = cy * ncx + cx
+                for k in range(cell_start[cc], cell_start[cc + 1]):
+                    f = sorted_index[k]
+                    if f >= n_fluid:
+                        continue
+                    l1 = ((x[f] - xa) * (yc - ya) - (xc - xa) * (y[f] - ya)) / det
+                    l2 = ((xb - xa) * (y[f] - ya) - (x[f] - xa) * (yb - ya)) / det
+                    if l1 > 1e-9 and l2 > 1e-9 and l1 + l2 < 1.0 - 1e-9:
+                        count += 1
+                        if first < 0:
+                            first = f
+    return count, first
+
+
+@dataclass
+class ElasticBody:
+    """A solid in the water: its nodes are dummy particles start .. stop-1 of group `group`."""
+
+    body: SolidBody
+    group: int
+    start: int
+    stop: int
+    gravity_m_per_s2: float
+    segments: np.ndarray = field(init=False)
+    impulse_from_fluid: np.ndarray = field(default_factory=lambda: np.zeros(2))    # pairwise, as the fluid feels it
+    impulse_received: np.ndarray = field(default_factory=lambda: np.zeros(2))      # sum of the tractions applied
+
+    def __post_init__(self) -> None:
+        self.segments = boundary_segments(self.body.mesh)
+
+        self._traction = np.zeros_like(self.body.solver.u)
+        self._seg_pressure = np.zeros(len(self.segments))
+
+    @property
+    def name(self) -> str:
+        return self.body.name
+
+    def place(self, state: ParticleState) -> None:
+        """Node positions and velocities -> dummy particles. Their acceleration in the Adami term
+        (g - a_w) is the carrier's rigid one (zero: carriers move at constant velocity), not the
+        deformation's: feeding the nodes' own acceleration back made the hydrostatic plate (plate
+        135 kg/m^2 under 2000 kg/m^2 of water) unstable within 40-75 steps, whether taken from the
+        last substep or averaged over the fluid step; with the rigid acceleration it is stable
+        (docs/NUMERICS-notes.md, item 15)."""
+        s = self.body.solver
+        pos = s.positions()
+        sl = slice(self.start, self.stop)
+        state.x[sl] = pos[:, 0]
+        state.y[sl] = pos[:, 1]
+        state.vx[sl] = s.v[:, 0]
+        state.vy[sl] = s.v[:, 1]
+
+    def fluid_tractions(self, state: ParticleState, out: np.ndarray) -> np.ndarray:
+        """Follower tractions of the dummy pressures on the boundary segments [N/m], into `out`."""
+        p = state.p[self.start:self.stop]
+        out[:] = 0.0
+        np.multiply(0.5, p[self.segments[:, 0]] + p[self.segments[:, 1]], out=self._seg_pressure)
+        face_forces(self.body.solver.positions(), self.segments, self._seg_pressure, out)
+        return out
+
+    def loads(self, t: float, state: ParticleState, out: np.ndarray) -> np.ndarray:
+        """Case loads + fluid tractions + gravity on the solid."""
+        self.body.external_forces(t, out)
+        out += self.fluid_tractions(state, self._traction)
+        if self.gravity_m_per_s2:
+            out[:, 1] -= self.gravity_m_per_s2 * self.body.solver.mass
+        return out
+
+    def penetrations(self, state: ParticleState, grid) -> tuple[int, int]:
+        pos = self.body.solver.positions()
+        return count_inside_triangles(state.n_fluid, state.x, state.y, np.ascontiguousarray(pos[:, 0]),
+                                      np.ascontiguousarray(pos[:, 1]), self.body.mesh.triangles, *grid.args())
