@@ -3,8 +3,11 @@
 The solid's mesh nodes are the fluid's dummy particles of that body. Each fluid step:
 1. node positions and velocities -> dummy particles (held over both fluid stages);
 2. the fluid step (the dummy pressures come from Adami et al. 2012);
-3. dummy pressures -> follower tractions f_I = -sum_{boundary segments at I} p n L / 2 (deformed n, L),
-   with p the mean of the segment's two node pressures;
+3. fluid -> nodal loads, one of (the case's `fluid_load`):
+   'pairwise': each node takes the exact reaction of the SPH pairwise forces on its dummy particle,
+   so the solid receives exactly what the fluid feels (docs/NUMERICS-notes.md, item 16);
+   'pressure_traction': follower tractions f_I = -sum_{boundary segments at I} p n L / 2 (deformed
+   n, L), p the mean of the segment's two dummy pressures (NUMERICS.md section 3);
 4. the solid advances over the fluid step, sub-cycled at its own stable step, with that load held.
 """
 
@@ -99,6 +102,12 @@ class ElasticBody:
         state.vx[sl] = s.v[:, 0]
         state.vy[sl] = s.v[:, 1]
 
+    def fluid_loads(self, fluid, out: np.ndarray) -> np.ndarray:
+        """Nodal loads of the fluid [N/m], into `out`, as the case's `fluid_load` says."""
+        if self.body.spec.fluid_load == "pairwise":
+            return fluid.dummy_forces(self.start, self.stop, out)
+        return self.fluid_tractions(fluid.state, out)
+
     def fluid_tractions(self, state: ParticleState, out: np.ndarray) -> np.ndarray:
         """Follower tractions of the dummy pressures on the boundary segments [N/m], into `out`."""
         p = state.p[self.start:self.stop]
@@ -107,10 +116,15 @@ class ElasticBody:
         face_forces(self.body.solver.positions(), self.segments, self._seg_pressure, out)
         return out
 
-    def loads(self, t: float, state: ParticleState, out: np.ndarray) -> np.ndarray:
-        """Case loads + fluid tractions + gravity on the solid."""
+    def capture_fluid_load(self, fluid) -> None:
+        """Take the fluid's load on the nodes from the evaluation just done (t_n + dt/2): the same
+        state whose pairwise forces moved the fluid, so the two impulses match."""
+        self.fluid_loads(fluid, self._traction)
+
+    def loads(self, t: float, out: np.ndarray) -> np.ndarray:
+        """Case loads + the captured fluid load + gravity on the solid."""
         self.body.external_forces(t, out)
-        out += self.fluid_tractions(state, self._traction)
+        out += self._traction
         if self.gravity_m_per_s2:
             out[:, 1] -= self.gravity_m_per_s2 * self.body.solver.mass
         return out

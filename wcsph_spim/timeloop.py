@@ -127,6 +127,8 @@ class TimeLoop:
         solver.update_from_level_n(0.5 * dt)      # predictor: phi^n + dt/2 F(phi^n)
         self._advance_bodies(t_n, 0.5 * dt, forces)
         solver.evaluate()                         # F(phi^{n+1/2})
+        for e in self.elastic:
+            e.capture_fluid_load(solver)
         if self.bodies or self.track_impulse or self.elastic:
             forces = solver.group_forces()
         if self.track_impulse:
@@ -142,8 +144,8 @@ class TimeLoop:
             substeps = body.solver.advance(dt, load)
             self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
         for e, load in zip(self.elastic, self._elastic_loads):
-            # the dummy pressures of the last fluid evaluation (t_n + dt/2) -> tractions, held over dt
-            e.loads(t_n, self.solver.state, load)
+            # the fluid load of the half-step evaluation, held over dt
+            e.loads(t_n, load)
             e.impulse_received += dt * e._traction.sum(axis=0)
             substeps = e.body.solver.advance(dt, load)
             self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)

@@ -79,6 +79,9 @@ def compare(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> dict:
            "window_s": [float(ref.t_s[0]), float(ref.t_s[-1])],
            "relative_l2": relative_l2(sim_t, sim_v, ref)}
     if inside.sum() >= 1:
+        out["mean_reference"] = float(np.trapezoid(ref.value, ref.t_s) / (ref.t_s[-1] - ref.t_s[0])) \
+            if ref.t_s[-1] > ref.t_s[0] else float(ref.value.mean())
+        out["mean_simulated"] = float(sim_v[inside].mean())
         ref_peak, ref_peak_t = peak(ref.t_s, ref.value)
         sim_peak, sim_peak_t = peak(sim_t[inside], sim_v[inside])
         out.update({"peak_reference": ref_peak, "peak_simulated": sim_peak,

@@ -96,5 +96,9 @@ class Solid(Strict):
         None, description="with fluid: lift or lower the mesh so that the fluid's wall, half a node "
         "spacing outside the lowest node, starts this high above the still water [m]; time_s then counts "
         "from first contact. Null keeps the mesh where it is", ge=0.0, le=100.0)
+    fluid_load: Literal["pairwise", "pressure_traction"] = Field(
+        "pairwise", description="how the fluid loads the nodes: 'pairwise', each node takes the exact "
+        "reaction of the SPH forces on its dummy particle (momentum conserved); 'pressure_traction', "
+        "-p n L/2 from the dummy pressures on the boundary segments (NUMERICS.md section 3)")
     gravity_m_per_s2: float = Field(0.0, description="gravity on the solid's own mass, along -y [m/s^2]; "
                                     "0 leaves it weightless", ge=0.0, le=100.0)

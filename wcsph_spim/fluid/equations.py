@@ -230,3 +230,43 @@ def count_inside_boxes(n_fluid, x, y, boxes):
                     first = i
                 break
     return count, first
+
+
+@njit(cache=True, parallel=True)
+def dummy_pairwise_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
+                          x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out):
+    """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
+    the pressure and viscous pairwise terms of `fluid_rates`, gathered on the dummy side, so their
+    sum equals minus the group's part of sum_a m_a dv_a/dt."""
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    for w in prange(start, stop):
+        fx = 0.0
+        fy = 0.0
+        c = cell_of[w]
+        if c >= 0:
+            cx = c % ncx
+            cy = c // ncx
+            for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                row = yy * ncx
+                for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+                    a = sorted_index[k]
+                    if a >= n_fluid:
+                        continue
+                    dx = x[a] - x[w]
+                    dy = y[a] - y[w]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max or r2 == 0.0:
+                        continue
+                    r = np.sqrt(r2)
+                    dwdr = wendland_dwdr(r, h)
+                    coeff = p[a] / (rho[a] * rho[a]) + p[w] / (rho[w] * rho[w])
+                    v_dot_r = (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy
+                    if v_dot_r < 0.0:
+                        coeff += -alpha * h * c0 * v_dot_r / (0.5 * (rho[a] + rho[w]) * (r2 + eps))
+                    # force on a from w: -m_a m_w coeff grad_a W_aw; on w: its negative
+                    s = mass[a] * mass[w] * coeff * dwdr / r
+                    fx += s * dx
+                    fy += s * dy
+        out[w - start, 0] = fx
+        out[w - start, 1] = fy

@@ -89,6 +89,14 @@ class FluidSolver:
         nf = self.state.n_fluid
         return -np.einsum("a,agk->gk", self.state.mass[:nf], self.rates.group_accel)
 
+    def dummy_forces(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
+        """(stop - start, 2) pairwise fluid force on each of those dummy particles [N/m]; the cell
+        list must be current (it is after evaluate, until the next sort)."""
+        s, p = self.state, self.params
+        eq.dummy_pairwise_forces(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h, p.c0,
+                                 p.alpha, *self.grid.args(), out)
+        return out
+
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory."""
         s = self.state

@@ -43,6 +43,7 @@ class SolidBody:
     spec: Solid
     mesh: TriMesh
     solver: ElasticSolid
+    shift: np.ndarray                 # translation applied to the mesh as specified (start_gap_m) [m]
 
     @property
     def node_spacing(self) -> float:
@@ -52,10 +53,12 @@ class SolidBody:
     @classmethod
     def build(cls, spec: Solid, dx: float, case_dir: Path | None, water_level: float = 0.0) -> "SolidBody":
         mesh = build_mesh(spec, dx, case_dir)
+        shift = np.zeros(2)
         if spec.start_gap_m is not None:
             # the fluid's wall lies s/2 below the lowest node: put it start_gap_m above the water
             s = float(np.sqrt(2.0 * mesh.areas.mean()))
-            mesh.nodes[:, 1] += water_level + spec.start_gap_m + 0.5 * s - mesh.nodes[:, 1].min()
+            shift[1] = water_level + spec.start_gap_m + 0.5 * s - mesh.nodes[:, 1].min()
+            mesh.nodes[:] += shift
         for where, names in (("supports", [s.nodes for s in spec.supports]),
                              ("loads", [ld.nodes for ld in spec.loads if isinstance(ld, PointLoad)])):
             for name in names:
@@ -71,7 +74,7 @@ class SolidBody:
                             "strain" if mat.model == "plane_strain" else "stress")
         solver = ElasticSolid(mesh=mesh, material=material, fixed_nodes=fixed, damping_per_s=spec.damping_per_s,
                               carrier_velocity=np.asarray(spec.carrier_velocity_m_per_s, dtype=np.float64))
-        return cls(name=spec.name, spec=spec, mesh=mesh, solver=solver)
+        return cls(name=spec.name, spec=spec, mesh=mesh, solver=solver, shift=shift)
 
     def external_forces(self, t: float, out: np.ndarray) -> np.ndarray:
         """Nodal forces of the case's loads at time t [N/m], into `out`."""
@@ -90,7 +93,9 @@ class SolidBody:
         return out
 
     def surface_point(self, x: float, y: float, segments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(two nodes, linear weights) of the reference boundary segment nearest the point."""
+        """(two nodes, linear weights) of the reference boundary segment nearest the point, given in
+        the mesh's own coordinates (before any start-gap shift)."""
+        x, y = x + self.shift[0], y + self.shift[1]
         a = self.mesh.nodes[segments[:, 0]]
         b = self.mesh.nodes[segments[:, 1]]
         e = b - a
@@ -100,7 +105,9 @@ class SolidBody:
         return segments[k], np.array([1.0 - t[k], t[k]])
 
     def locate(self, x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
-        """(three nodes, barycentric weights) of the reference triangle holding the point."""
+        """(three nodes, barycentric weights) of the reference triangle holding the point, given in
+        the mesh's own coordinates (before any start-gap shift)."""
+        x, y = x + self.shift[0], y + self.shift[1]
         p = self.mesh.nodes[self.mesh.triangles]
         v0, v1, v2 = p[:, 0], p[:, 1], p[:, 2]
         det = (v1[:, 0] - v0[:, 0]) * (v2[:, 1] - v0[:, 1]) - (v2[:, 0] - v0[:, 0]) * (v1[:, 1] - v0[:, 1])

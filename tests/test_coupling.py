@@ -1,0 +1,100 @@
+"""Two-way fluid-solid coupling: an exact static answer, a thin plate that must seal, the
+momentum balance between fluid and solid, and a coarse run of the paper's elastic wedge."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import CASES
+from wcsph_spim.case.loader import load_case
+from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.runner import run_case
+from wcsph_spim.scene import build_scene
+
+G = 9.81
+
+
+def timoshenko_clamped_midspan(q, L, t, E, nu):
+    D = E * t ** 3 / (12 * (1 - nu ** 2))
+    Gs = E / (2 * (1 + nu))
+    return q * L ** 4 / (384 * D) + q * L ** 2 / (8 * 5 / 6 * Gs * t)
+
+
+@pytest.fixture(scope="module")
+def plate_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("hydrostatic_plate")
+    loaded = load_case(CASES / "hydrostatic_plate.yaml", ["time.end_time_s=0.8",
+                                                          "output.field_interval_s=null"])
+    return loaded, run_case(loaded, out), read_probe_csv(out / "probes.csv")
+
+
+def test_water_column_on_elastic_plate_settles_to_timoshenko_deflection(plate_run):
+    loaded, result, h = plate_run
+    assert result.completed and result.summary["wall_penetrations"] == 0
+    solid = loaded.case.solids[0]
+    # q: the weight of the water actually on the plate, plus the plate's own (gravity acts on it)
+    q = result.summary["fluid_mass_kg_per_m"] * G / solid.mesh.length_m \
+        + solid.material.density_kg_per_m3 * G * solid.mesh.thickness_m
+    expected = timoshenko_clamped_midspan(q, solid.mesh.length_m, solid.mesh.thickness_m,
+                                          solid.material.youngs_modulus_Pa, solid.material.poisson_ratio)
+    settled = h["time_s"] >= 0.4
+    assert h["mid_deflection_m"][settled].mean() == pytest.approx(expected, rel=0.05)
+
+
+def test_solid_receives_exactly_the_force_the_fluid_feels(plate_run):
+    _, result, _ = plate_run
+    solid = result.summary["solids"][0]
+    assert np.linalg.norm(solid["impulse_from_fluid_N_s_per_m"]) > 1e3
+    assert solid["momentum_mismatch"] < 0.01
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bar not met: a 12.5 mm plate (2 node rows; 2h = 65 mm) under 2 m of water leaks at t = 0.07 s, "
+    "a particle 5.7 mm into the plate near the clamped corner (x = 0.031 m); a thin body needs extra "
+    "dummy layers on its dry side, not built yet"))
+def test_thin_plate_seals_the_water_above_it(tmp_path):
+    # 12.5 mm plate (two node rows), kernel support 2h = 65 mm: the fluid sees through it
+    loaded = load_case(CASES / "hydrostatic_plate.yaml", [
+        "solids.0.mesh.thickness_m=0.0125", "solids.0.mesh.origin_m=[0.0, -0.0125]",
+        "solids.0.material.youngs_modulus_Pa=1.0e11", "probes.0.y_m=-0.00625", "time.end_time_s=0.3",
+        "output.field_interval_s=0.3"])
+    assert 2 * 1.3 * loaded.case.discretisation.dx_m > loaded.case.solids[0].mesh.thickness_m
+    result = run_case(loaded, tmp_path)
+    assert result.completed, result.summary["message"]
+    import h5py
+    with h5py.File(tmp_path / "fields.h5") as f:
+        last = f[sorted(k for k in f if k.startswith("frame"))[-1]]
+        fluid = last["kind"][:] == 0
+        y = last["position_m"][:, 1][fluid]
+    assert y.min() > 0.0          # no fluid particle below the plate's top face
+
+
+def test_scenes_build_only_what_they_use():
+    rigid = build_scene(load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.05"]).case, CASES)
+    assert rigid.bodies and not rigid.elastic and not rigid.solids
+    elastic = build_scene(load_case(CASES / "scolan_wedge.yaml", ["discretisation.dx_m=0.04"]).case, CASES)
+    assert elastic.elastic and not elastic.bodies            # no rigid dynamics
+    solid_only = build_scene(load_case(CASES / "clamped_plate_vibration.yaml").case, CASES)
+    assert solid_only.params is None and solid_only.initial is None    # no particles
+
+
+def coarse_wedge(tmp_path, dx):
+    loaded = load_case(CASES / "scolan_wedge.yaml", [f"discretisation.dx_m={dx}", "time.end_time_s=0.0005",
+                                                     "output.field_interval_s=null"])
+    result = run_case(loaded, tmp_path)
+    assert result.completed, result.summary["message"]
+    assert result.summary["solids"][0]["momentum_mismatch"] < 1e-9
+    h = read_probe_csv(tmp_path / "probes.csv")
+    return h["A_pressure_Pa"][h["time_s"] >= 0.0002]
+
+
+def test_coarse_elastic_wedge_runs_stable_and_conserves_momentum(tmp_path):
+    keel = coarse_wedge(tmp_path, 0.02)
+    assert np.isfinite(keel).all() and 0.0 < keel.mean() < 12e6
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bar not met at dx = 0.02 m: the keel pressure dips to 2.2 MPa at 0.20 ms, then stays at 4.6-6.6 MPa; "
+    "the dip scales with dx (at dx = 0.01 m it is at 0.1 ms and 4.2-6.9 MPa holds after 0.2 ms)"))
+def test_coarse_elastic_wedge_keel_pressure_is_4_to_12_MPa_after_0p2_ms(tmp_path):
+    keel = coarse_wedge(tmp_path, 0.02)
+    assert keel.min() > 4e6 and keel.max() < 12e6, (keel.min(), keel.max())
