@@ -64,15 +64,31 @@ def count_inside_triangles(n_fluid, x, y, nodes_x, nodes_y, triangles, x0, y0, i
     return count, first
 
 
+def face_node_normals(positions: np.ndarray, segments: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+    """Unit outward normals at the nodes of a face: the mean of the adjacent segments' normals."""
+    a = positions[segments[:, 0]]
+    e = positions[segments[:, 1]] - a
+    n_len = np.column_stack([e[:, 1], -e[:, 0]])
+    acc = np.zeros_like(positions)
+    np.add.at(acc, segments[:, 0], n_len)
+    np.add.at(acc, segments[:, 1], n_len)
+    out = acc[nodes]
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
 @dataclass
 class ElasticBody:
-    """A solid in the water: its nodes are dummy particles start .. stop-1 of group `group`."""
+    """A solid in the water: its nodes are dummy particles start .. start+n_nodes-1 of group `group`;
+    behind a dry face, `dry_layers` rows of ghost dummies follow each face node along its deformed
+    outward normal (start+n_nodes .. stop-1), and their fluid forces go to their host node."""
 
     body: SolidBody
     group: int
     start: int
     stop: int
     gravity_m_per_s2: float
+    ghost_hosts: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))   # host node per ghost
+    ghost_depths: np.ndarray = field(default_factory=lambda: np.zeros(0))           # distance along the normal [m]
     segments: np.ndarray = field(init=False)
     impulse_from_fluid: np.ndarray = field(default_factory=lambda: np.zeros(2))    # pairwise, as the fluid feels it
     impulse_received: np.ndarray = field(default_factory=lambda: np.zeros(2))      # sum of the tractions applied
@@ -82,6 +98,10 @@ class ElasticBody:
 
         self._traction = np.zeros_like(self.body.solver.u)
         self._seg_pressure = np.zeros(len(self.segments))
+        self.n_nodes = len(self.body.mesh.nodes)
+        self._all_forces = np.zeros((self.stop - self.start, 2))
+        spec = self.body.spec
+        self._dry_segments = self.body.mesh.faces[spec.dry_face] if spec.dry_face else None
 
     @property
     def name(self) -> str:
@@ -96,21 +116,32 @@ class ElasticBody:
         (docs/NUMERICS-notes.md, item 15)."""
         s = self.body.solver
         pos = s.positions()
-        sl = slice(self.start, self.stop)
+        sl = slice(self.start, self.start + self.n_nodes)
         state.x[sl] = pos[:, 0]
         state.y[sl] = pos[:, 1]
         state.vx[sl] = s.v[:, 0]
         state.vy[sl] = s.v[:, 1]
+        if self.ghost_hosts.size:
+            normals = face_node_normals(pos, self._dry_segments, self.ghost_hosts)
+            g = slice(self.start + self.n_nodes, self.stop)
+            state.x[g] = pos[self.ghost_hosts, 0] + self.ghost_depths * normals[:, 0]
+            state.y[g] = pos[self.ghost_hosts, 1] + self.ghost_depths * normals[:, 1]
+            state.vx[g] = s.v[self.ghost_hosts, 0]
+            state.vy[g] = s.v[self.ghost_hosts, 1]
 
     def fluid_loads(self, fluid, out: np.ndarray) -> np.ndarray:
         """Nodal loads of the fluid [N/m], into `out`, as the case's `fluid_load` says."""
         if self.body.spec.fluid_load == "pairwise":
-            return fluid.dummy_forces(self.start, self.stop, out)
+            fluid.dummy_forces(self.start, self.stop, self._all_forces)
+            out[:] = self._all_forces[: self.n_nodes]
+            if self.ghost_hosts.size:
+                np.add.at(out, self.ghost_hosts, self._all_forces[self.n_nodes:])
+            return out
         return self.fluid_tractions(fluid.state, out)
 
     def fluid_tractions(self, state: ParticleState, out: np.ndarray) -> np.ndarray:
         """Follower tractions of the dummy pressures on the boundary segments [N/m], into `out`."""
-        p = state.p[self.start:self.stop]
+        p = state.p[self.start:self.start + self.n_nodes]
         out[:] = 0.0
         np.multiply(0.5, p[self.segments[:, 0]] + p[self.segments[:, 1]], out=self._seg_pressure)
         face_forces(self.body.solver.positions(), self.segments, self._seg_pressure, out)

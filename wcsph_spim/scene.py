@@ -19,6 +19,7 @@ from .bodies.rigid import RigidBody
 from .case.body_schema import Body
 from .case.schema import Case
 from .solid.body import SolidBody
+from .solid.mesh import MeshError
 from .state import ParticleState
 from .coupling import ElasticBody
 
@@ -182,12 +183,23 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
             first_contact = t_contact if first_contact == 0.0 else min(first_contact, t_contact)
     for group, solid in enumerate(solids, start=len(bodies) + 1):
         n_nodes = len(solid.mesh.nodes)
-        elastic.append(ElasticBody(body=solid, group=group, start=start, stop=start + n_nodes,
-                                   gravity_m_per_s2=solid.spec.gravity_m_per_s2))
-        xs.append(solid.mesh.nodes[:, 0].copy())
-        ys.append(solid.mesh.nodes[:, 1].copy())
-        groups.append(np.full(n_nodes, group, np.int32))
-        start += n_nodes
+        hosts, depths = np.zeros(0, np.int64), np.zeros(0)
+        if solid.spec.dry_face and solid.spec.dry_layers:
+            if solid.spec.dry_face not in solid.mesh.faces:
+                raise MeshError(f"solid '{solid.name}' dry_face: no face '{solid.spec.dry_face}'; the mesh has "
+                                f"{sorted(solid.mesh.faces)}")
+            face_nodes = np.unique(solid.mesh.faces[solid.spec.dry_face])
+            layers = np.arange(1, solid.spec.dry_layers + 1)
+            hosts = np.repeat(face_nodes, layers.size)
+            depths = np.tile(layers * solid.node_spacing, face_nodes.size)
+        n = n_nodes + hosts.size
+        elastic.append(ElasticBody(body=solid, group=group, start=start, stop=start + n,
+                                   gravity_m_per_s2=solid.spec.gravity_m_per_s2, ghost_hosts=hosts,
+                                   ghost_depths=depths))
+        xs.append(np.zeros(n))             # placed below, with the solid's normals
+        ys.append(np.zeros(n))
+        groups.append(np.full(n, group, np.int32))
+        start += n
     x = np.concatenate(xs)
     y = np.concatenate(ys)
     n_dummy = x.size - n_fluid
@@ -201,7 +213,7 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         body.place(initial)
     for body in elastic:
         # a node stands for the area of its mesh cell, s^2
-        initial.mass[body.start:body.stop] = rho0 * body.body.node_spacing ** 2
+        initial.mass[body.start:body.stop] = rho0 * body.body.node_spacing ** 2   # ghosts alike
         body.place(initial)
 
     t = case.tank

@@ -100,5 +100,10 @@ class Solid(Strict):
         "pairwise", description="how the fluid loads the nodes: 'pairwise', each node takes the exact "
         "reaction of the SPH forces on its dummy particle (momentum conserved); 'pressure_traction', "
         "-p n L/2 from the dummy pressures on the boundary segments (NUMERICS.md section 3)")
+    dry_face: Optional[str] = Field(
+        None, description="with fluid: the face with no water behind it, where `dry_layers` extra dummy "
+        "rows are laid outward so that a body thinner than the kernel support still seals the water")
+    dry_layers: int = Field(0, description="extra dummy rows outside `dry_face`, one node spacing apart [-]",
+                            ge=0, le=10)
     gravity_m_per_s2: float = Field(0.0, description="gravity on the solid's own mass, along -y [m/s^2]; "
                                     "0 leaves it weightless", ge=0.0, le=100.0)
