@@ -60,3 +60,16 @@ def test_every_shipped_case_runs_a_few_steps(case_file, cases_dir, tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "completed" and summary["steps"] > 0
     assert (out / "case.yaml").exists() and (out / "probes.csv").exists()
+
+
+def test_plot_writes_a_png_of_probe_histories_with_references(cases_dir, tmp_path):
+    out = tmp_path / "run"
+    assert runner.invoke(app, ["run", str(cases_dir / "dam_break.yaml"), "--dx", "0.1", "--end-time", "0.05",
+                               "--out", str(out), "--quiet"]).exit_code == 0
+    result = runner.invoke(app, ["plot", str(out), "--out", str(tmp_path / "p.png")])
+    assert result.exit_code == 0, result.output
+    import matplotlib.image
+    image = matplotlib.image.imread(tmp_path / "p.png")
+    assert image.shape[1] == 1400 and image.shape[0] > 200 and image.std() > 0.01   # not blank
+    bad = runner.invoke(app, ["plot", str(out), "--column", "nope_m"])
+    assert bad.exit_code == 2 and "nope_m" in bad.output

@@ -95,6 +95,29 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
 
 
 @app.command()
+def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with probes.csv, case.yaml, summary.json)"),
+         out: Optional[Path] = typer.Option(None, "--out", help="image file [default <first run>/probes.png]"),
+         column: Optional[List[str]] = typer.Option(None, "--column", help="probe column to plot (repeatable)"),
+         svg: bool = typer.Option(False, "--svg", help="write SVG instead of PNG")) -> None:
+    """Probe histories of one or more runs, one panel per probe, against the case's references."""
+    for d in run_dirs:
+        if not (d / "probes.csv").is_file():
+            err.print(f"[red]error:[/red] {d}: no probes.csv (not a run directory)", highlight=False)
+            raise typer.Exit(2)
+    from .analysis.plots import plot_runs
+
+    target = out if out is not None else run_dirs[0] / ("probes.svg" if svg else "probes.png")
+    first = set(__import__("wcsph_spim.io.probes_csv", fromlist=["x"]).read_probe_csv(run_dirs[0] / "probes.csv"))
+    for c in column or []:
+        if c not in first:
+            err.print(f"[red]error:[/red] --column {c}: not in {run_dirs[0] / 'probes.csv'}; it has "
+                      f"{sorted(first - {'time_s'})}", highlight=False)
+            raise typer.Exit(2)
+    path = plot_runs(list(run_dirs), target, columns=list(column) if column else None)
+    err.print(f"wrote {path}", highlight=False)
+
+
+@app.command()
 def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of case files")) -> None:
     """List the shipped cases, one line each."""
     files = sorted(directory.glob("*.yaml"))
