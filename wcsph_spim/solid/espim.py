@@ -93,6 +93,35 @@ def edge_smoothing_domains(mesh: TriMesh) -> SmoothingDomains:
     return SmoothingDomains(nodes=nodes, gradients=gradients, areas=areas, edges=edges)
 
 
+@njit(cache=True, inline="always")
+def _domain_state(u, dom_nodes, dom_grad, k, lam, mu):
+    """F, Green strain E and SVK stress S of smoothing domain k (paper eq. 6)."""
+    f11 = 1.0
+    f12 = 0.0
+    f21 = 0.0
+    f22 = 1.0
+    for s in range(4):
+        i = dom_nodes[k, s]
+        if i < 0:
+            continue
+        bx = dom_grad[k, s, 0]
+        by = dom_grad[k, s, 1]
+        f11 += u[i, 0] * bx
+        f12 += u[i, 0] * by
+        f21 += u[i, 1] * bx
+        f22 += u[i, 1] * by
+    # Green strain E = (F^T F - I)/2
+    e11 = 0.5 * (f11 * f11 + f21 * f21 - 1.0)
+    e22 = 0.5 * (f12 * f12 + f22 * f22 - 1.0)
+    e12 = 0.5 * (f11 * f12 + f21 * f22)
+    tr = e11 + e22
+    # Saint Venant-Kirchhoff: S = lambda tr(E) I + 2 mu E
+    s11 = lam * tr + 2.0 * mu * e11
+    s22 = lam * tr + 2.0 * mu * e22
+    s12 = 2.0 * mu * e12
+    return f11, f12, f21, f22, e11, e22, e12, tr, s11, s22, s12
+
+
 @njit(cache=True)
 def internal_forces(u, dom_nodes, dom_grad, dom_area, lam, mu, f_int):
     """f_int (n, 2) from displacements u (n, 2); returns the strain energy [J/m]. Serial scatter:
@@ -100,29 +129,7 @@ def internal_forces(u, dom_nodes, dom_grad, dom_area, lam, mu, f_int):
     f_int[:] = 0.0
     energy = 0.0
     for k in range(dom_nodes.shape[0]):
-        f11 = 1.0
-        f12 = 0.0
-        f21 = 0.0
-        f22 = 1.0
-        for s in range(4):
-            i = dom_nodes[k, s]
-            if i < 0:
-                continue
-            bx = dom_grad[k, s, 0]
-            by = dom_grad[k, s, 1]
-            f11 += u[i, 0] * bx
-            f12 += u[i, 0] * by
-            f21 += u[i, 1] * bx
-            f22 += u[i, 1] * by
-        # Green strain E = (F^T F - I)/2
-        e11 = 0.5 * (f11 * f11 + f21 * f21 - 1.0)
-        e22 = 0.5 * (f12 * f12 + f22 * f22 - 1.0)
-        e12 = 0.5 * (f11 * f12 + f21 * f22)
-        tr = e11 + e22
-        # Saint Venant-Kirchhoff: S = lambda tr(E) I + 2 mu E
-        s11 = lam * tr + 2.0 * mu * e11
-        s22 = lam * tr + 2.0 * mu * e22
-        s12 = 2.0 * mu * e12
+        f11, f12, f21, f22, e11, e22, e12, tr, s11, s22, s12 = _domain_state(u, dom_nodes, dom_grad, k, lam, mu)
         # first Piola-Kirchhoff P = F S
         p11 = f11 * s11 + f12 * s12
         p12 = f11 * s12 + f12 * s22
@@ -145,25 +152,7 @@ def internal_forces(u, dom_nodes, dom_grad, dom_area, lam, mu, f_int):
 def domain_von_mises(u, dom_nodes, dom_grad, lam, mu, plane_strain, out):
     """Von Mises stress of the Cauchy stress sigma = P F^T / J in every smoothing domain [Pa]."""
     for k in range(dom_nodes.shape[0]):
-        f11 = 1.0
-        f12 = 0.0
-        f21 = 0.0
-        f22 = 1.0
-        for s in range(4):
-            i = dom_nodes[k, s]
-            if i < 0:
-                continue
-            f11 += u[i, 0] * dom_grad[k, s, 0]
-            f12 += u[i, 0] * dom_grad[k, s, 1]
-            f21 += u[i, 1] * dom_grad[k, s, 0]
-            f22 += u[i, 1] * dom_grad[k, s, 1]
-        e11 = 0.5 * (f11 * f11 + f21 * f21 - 1.0)
-        e22 = 0.5 * (f12 * f12 + f22 * f22 - 1.0)
-        e12 = 0.5 * (f11 * f12 + f21 * f22)
-        tr = e11 + e22
-        s11 = lam * tr + 2.0 * mu * e11
-        s22 = lam * tr + 2.0 * mu * e22
-        s12 = 2.0 * mu * e12
+        f11, f12, f21, f22, e11, e22, e12, tr, s11, s22, s12 = _domain_state(u, dom_nodes, dom_grad, k, lam, mu)
         j = f11 * f22 - f12 * f21
         # sigma = F S F^T / J
         a11 = f11 * s11 + f12 * s12
