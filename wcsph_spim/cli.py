@@ -118,6 +118,33 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
 
 
 @app.command()
+def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
+                dx: List[float] = typer.Option(..., "--dx", help="particle spacing [m] (repeatable)"),
+                cfl: Optional[List[float]] = typer.Option(None, "--cfl", help="adaptive step with this CFL (repeatable)"),
+                dt: Optional[List[float]] = typer.Option(None, "--dt", help="fixed time step [s] (repeatable)"),
+                set_: Optional[List[str]] = SetOption,
+                jobs: int = typer.Option(1, "--jobs", min=1, help="runs in parallel local processes"),
+                scheduler: Optional[str] = typer.Option(None, "--scheduler", help="address of a Dask distributed "
+                                                        "scheduler to send the runs to (extra: wcsph-spim[dask])"),
+                out_dir: Optional[Path] = typer.Option(None, "--out", help="sweep folder [default runs/<case>_convergence]")) -> None:
+    """Sweep dx and the time-step policy; tabulate error against run time (skips finished runs)."""
+    from .analysis import convergence as cv
+
+    policies = [f"cfl={c:g}" for c in (cfl or [])] + [f"dt={d:g}" for d in (dt or [])]
+    for d in dx:
+        loaded = _load(case, list(set_ or []) + [f"discretisation.dx_m={d!r}"], None, None)   # validate every run first
+    target = out_dir if out_dir is not None else Path("runs") / f"{loaded.case.name}_convergence"
+    target.mkdir(parents=True, exist_ok=True)
+    runs = cv.plan(case.resolve(), list(dx), list(cfl or []), list(dt or []), list(set_ or []), target)
+    err.print(f"{len(runs)} runs ({len(dx)} dx x {max(len(policies), 1)} step policies) in {target}", highlight=False)
+    summaries = cv.run_sweep(runs, jobs=jobs, scheduler=scheduler, log=lambda m: err.print(m, highlight=False))
+    header, rows, notes = cv.tabulate(summaries, runs)
+    cv.write_tables(target, header, rows, notes)
+    cv.plot_error_vs_runtime(target, header, rows)
+    err.print(f"wrote {target / 'convergence.csv'}, convergence.md, error_vs_runtime.png", highlight=False)
+
+
+@app.command()
 def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of case files")) -> None:
     """List the shipped cases, one line each."""
     files = sorted(directory.glob("*.yaml"))

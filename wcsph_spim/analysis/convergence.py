@@ -1,0 +1,209 @@
+"""Error against run time: a sweep over dx and time-step policy, each combination a normal run.
+
+Every run lives in its own folder under the sweep folder; a run whose summary says `completed` for
+the same case and overrides is not run again, so a stopped sweep picks up where it stopped. The
+table (`convergence.csv`, `convergence.md`) has, per run, dx, the step policy, sizes, steps, wall
+time, throughput and every error of the run summary; then, per error measure and step policy, the
+observed order between successive dx and a Richardson estimate of the peak value from three dx.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    case_file: str
+    dx_m: float
+    policy: str                 # "cfl=0.25" or "dt=2e-07"
+    overrides: tuple[str, ...]
+    folder: str
+
+    @property
+    def all_overrides(self) -> list[str]:
+        kind, value = self.policy.split("=")
+        step = [f"time.cfl={value}", "time.fixed_dt_s=null"] if kind == "cfl" else [f"time.fixed_dt_s={value}"]
+        return list(self.overrides) + [f"discretisation.dx_m={self.dx_m}"] + step
+
+
+def plan(case_file: Path, dxs: list[float], cfls: list[float], dts: list[float], overrides: list[str],
+         out_dir: Path) -> list[SweepRun]:
+    policies = [f"cfl={c:g}" for c in cfls] + [f"dt={d:g}" for d in dts]
+    if not policies:
+        policies = ["cfl=0.25"]
+    return [SweepRun(str(case_file), dx, pol, tuple(overrides),
+                     str(out_dir / f"dx{dx:g}_{pol.replace('=', '')}"))
+            for dx in sorted(dxs, reverse=True) for pol in policies]
+
+
+def is_done(run: SweepRun) -> bool:
+    path = Path(run.folder) / "summary.json"
+    if not path.is_file():
+        return False
+    try:
+        s = json.loads(path.read_text())
+    except ValueError:
+        return False
+    return s.get("status") == "completed" and s.get("overrides") == run.all_overrides
+
+
+def execute(run: SweepRun, threads: int | None = None) -> dict:
+    """Run one combination (in this process); returns its summary. Safe to call in a worker."""
+    if threads:
+        import numba
+        numba.set_num_threads(threads)
+    from ..case.loader import load_case
+    from ..runner import run_case
+
+    loaded = load_case(run.case_file, run.all_overrides)
+    return run_case(loaded, Path(run.folder)).summary
+
+
+def _pool_worker(args):
+    run, threads = args
+    return execute(run, threads)
+
+
+def run_sweep(runs: list[SweepRun], jobs: int = 1, scheduler: str | None = None, log=print) -> list[dict]:
+    todo = [r for r in runs if not is_done(r)]
+    for r in runs:
+        if r not in todo:
+            log(f"skip {r.folder}: already completed")
+    if scheduler:
+        from dask.distributed import Client   # optional extra: pip install 'wcsph-spim[dask]'
+
+        with Client(scheduler) as client:
+            futures = client.map(execute, todo, pure=False)
+            for r, f in zip(todo, futures):
+                f.result()
+                log(f"done {r.folder}")
+    elif jobs > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        threads = max(1, (os.cpu_count() or 1) // jobs)
+        # spawn, not fork: a forked child of a process whose OpenMP threads are running can die
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+            for r, _ in zip(todo, pool.map(_pool_worker, [(r, threads) for r in todo])):
+                log(f"done {r.folder}")
+    else:
+        for r in todo:
+            execute(r)
+            log(f"done {r.folder}")
+    return [json.loads((Path(r.folder) / "summary.json").read_text()) for r in runs]
+
+
+def observed_order(h: np.ndarray, e: np.ndarray) -> np.ndarray:
+    """p_i = log(e_i / e_{i+1}) / log(h_i / h_{i+1}) between successive resolutions (h descending)."""
+    h, e = np.asarray(h, float), np.asarray(e, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.log(e[:-1] / e[1:]) / np.log(h[:-1] / h[1:])
+
+
+def richardson(h: np.ndarray, f: np.ndarray) -> float:
+    """Extrapolated value from the three finest resolutions (constant or varying ratio): the order
+    from f's differences, then f_fine + (f_fine - f_mid)/(r^p - 1). NaN without three values or
+    without monotone convergence."""
+    if len(f) < 3:
+        return float("nan")
+    (h1, h2, h3), (f1, f2, f3) = h[-3:], f[-3:]
+    d1, d2 = f1 - f2, f2 - f3
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0:
+        return float("nan")
+    r = h2 / h3
+    p = math.log(abs(d1 / d2)) / math.log(h1 / h2)
+    return float(f3 + (f3 - f2) / (r ** p - 1.0))
+
+
+def _error_key(e: dict) -> str:
+    return f"{e['column']} vs {e['reference']}"
+
+
+def tabulate(summaries: list[dict], runs: list[SweepRun]) -> tuple[list[str], list[list], list[str]]:
+    """(header, rows, notes): one row per run; notes hold observed orders and Richardson estimates."""
+    keys = []
+    for s in summaries:
+        for e in s.get("errors", []):
+            if _error_key(e) not in keys:
+                keys.append(_error_key(e))
+    header = ["dx_m", "step_policy", "fluid_particles", "solid_nodes", "steps", "wall_time_s",
+              "particle_steps_per_s"] + [f"{k} [relative L2]" for k in keys] + [f"{k} [peak error]" for k in keys]
+    rows = []
+    for s, r in zip(summaries, runs):
+        errs = {_error_key(e): e for e in s.get("errors", [])}
+        nodes = sum(x["nodes"] for x in s.get("solids", []))
+        rows.append([r.dx_m, r.policy, s.get("particles", {}).get("fluid", 0), nodes, s["steps"],
+                     round(s["wall_time_s"], 3), s.get("particle_steps_per_s")]
+                    + [errs.get(k, {}).get("relative_l2") for k in keys]
+                    + [errs.get(k, {}).get("peak_relative_error") for k in keys])
+    notes = []
+    for policy in sorted({r.policy for r in runs}):
+        idx = [i for i, r in enumerate(runs) if r.policy == policy]
+        if len(idx) < 2:
+            continue
+        h = np.array([runs[i].dx_m for i in idx])
+        for k in keys:
+            l2 = np.array([(rows[i][header.index(f"{k} [relative L2]")] or np.nan) for i in idx], float)
+            peaks = [next((e.get("peak_simulated") for e in summaries[i].get("errors", []) if _error_key(e) == k), None)
+                     for i in idx]
+            orders = ", ".join(f"{p:.2f}" for p in observed_order(h, l2))
+            line = f"{policy}, {k}: observed order of the relative L2 between successive dx: {orders}"
+            if all(p is not None for p in peaks):
+                line += f"; Richardson peak estimate {richardson(h, np.array(peaks, float)):.4g}"
+            notes.append(line)
+    return header, rows, notes
+
+
+def write_tables(out_dir: Path, header: list[str], rows: list[list], notes: list[str]) -> None:
+    with open(out_dir / "convergence.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+
+    def fmt(v):
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return ""
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in rows]
+    text = "# Convergence\n\n" + "\n".join(lines) + "\n\n" + "\n".join(f"- {n}" for n in notes) + "\n"
+    (out_dir / "convergence.md").write_text(text, encoding="utf-8")
+
+
+def plot_error_vs_runtime(out_dir: Path, header: list[str], rows: list[list]) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 6), dpi=100)
+    wall = np.array([r[header.index("wall_time_s")] for r in rows], float)
+    for j, name in enumerate(header):
+        if not name.endswith("[relative L2]"):
+            continue
+        err = np.array([np.nan if r[j] is None else r[j] for r in rows], float)
+        ok = np.isfinite(err) & (err > 0)
+        if not ok.any():
+            continue
+        order = np.argsort(wall[ok])
+        line, = ax.loglog(wall[ok][order], err[ok][order], "o-", label=name.replace(" [relative L2]", ""))
+        for r, w_, e_ in zip(np.array(rows, dtype=object)[ok], wall[ok], err[ok]):
+            ax.annotate(f"dx={r[0]:g}, {r[1]}", (w_, e_), fontsize=7, textcoords="offset points", xytext=(4, 4))
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("relative L2 error [-]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out_dir / "error_vs_runtime.png"
+    fig.savefig(path)
+    plt.close(fig)
+    return path
