@@ -73,3 +73,11 @@ def test_plot_writes_a_png_of_probe_histories_with_references(cases_dir, tmp_pat
     assert image.shape[1] == 1400 and image.shape[0] > 200 and image.std() > 0.01   # not blank
     bad = runner.invoke(app, ["plot", str(out), "--column", "nope_m"])
     assert bad.exit_code == 2 and "nope_m" in bad.output
+
+
+def test_unknown_node_set_exits_2_listing_the_mesh_sets_and_writes_nothing(cases_dir, tmp_path):
+    result = runner.invoke(app, ["run", str(cases_dir / "clamped_plate_vibration.yaml"), "--out", str(tmp_path / "r"),
+                                 "--set", "solids.0.supports.0.nodes=left_edge"])
+    assert result.exit_code == 2
+    assert "no node set 'left_edge'" in result.output and "left_end" in result.output
+    assert not (tmp_path / "r").exists()
