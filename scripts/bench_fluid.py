@@ -16,7 +16,6 @@ import time
 from pathlib import Path
 
 import numba
-import numpy as np
 
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.fluid import equations as eq

@@ -81,3 +81,9 @@ def test_unknown_node_set_exits_2_listing_the_mesh_sets_and_writes_nothing(cases
     assert result.exit_code == 2
     assert "no node set 'left_edge'" in result.output and "left_end" in result.output
     assert not (tmp_path / "r").exists()
+
+
+def test_error_messages_keep_their_bracketed_units(cases_dir):
+    result = runner.invoke(app, ["validate", str(cases_dir / "dam_break.yaml"), "--set", "fluid.density_kg_per_m3=-5"])
+    assert result.exit_code == 2
+    assert "[kg/m^3]" in result.output           # not eaten as console markup

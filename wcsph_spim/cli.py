@@ -12,6 +12,7 @@ from typing import List, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from .case.loader import CaseError, LoadedCase, load_case, resolved_yaml
@@ -36,10 +37,10 @@ def _load(case: Path, sets: Optional[List[str]], dx: Optional[float], end_time: 
     try:
         loaded = load_case(case, overrides)
     except CaseError as exc:
-        err.print(f"[red]error:[/red] {exc}", highlight=False, markup=True, soft_wrap=True)
+        err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(2)
     for w in loaded.warnings:
-        err.print(f"[yellow]warning:[/yellow] {w}", highlight=False, soft_wrap=True)
+        err.print(f"[yellow]warning:[/yellow] {escape(w)}", highlight=False, soft_wrap=True)
     return loaded
 
 
@@ -77,7 +78,7 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
         try:
             result = run_case(loaded, target, progress=progress)
         except CaseError as exc:
-            err.print(f"[red]error:[/red] {exc}", highlight=False, soft_wrap=True)
+            err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
             raise typer.Exit(2)
     s = result.summary
     parts = [f"{s['steps']} steps, {s['simulated_time_s']:.6g} s simulated in {s['wall_time_s']:.1f} s wall"]
@@ -86,11 +87,13 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
                      f"max |rho-rho0|/rho0 = {s['max_density_deviation']:.3g}")
     for solid in s.get("solids", []):
         parts.append(f"solid {solid['name']}: {solid['nodes']} nodes, <= {solid['max_substeps_per_step']} substeps")
-    err.print(f"{s['status']}: " + "; ".join(parts) + f"; output in {target}", highlight=False)
+    err.print(escape(f"{s['status']}: " + "; ".join(parts) + f"; output in {target}"), highlight=False)
     for e in s["errors"]:
-        err.print(f"  {e['column']} vs {e['reference']}: relative L2 = {e['relative_l2']:.3g}", highlight=False)
+        l2 = e["relative_l2"]
+        err.print(escape(f"  {e['column']} vs {e['reference']}: relative L2 = "
+                         + (f"{l2:.3g}" if l2 is not None else "n/a (no overlap)")), highlight=False)
     if not result.completed:
-        err.print(f"[red]stopped:[/red] {s['cause']}: {s['message']}", highlight=False)
+        err.print(f"[red]stopped:[/red] {escape(str(s['cause']))}: {escape(str(s['message']))}", highlight=False)
         raise typer.Exit(3)
 
 
@@ -102,7 +105,7 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
     """Probe histories of one or more runs, one panel per probe, against the case's references."""
     for d in run_dirs:
         if not (d / "probes.csv").is_file():
-            err.print(f"[red]error:[/red] {d}: no probes.csv (not a run directory)", highlight=False)
+            err.print(f"[red]error:[/red] {escape(str(d))}: no probes.csv (not a run directory)", highlight=False)
             raise typer.Exit(2)
     from .analysis.plots import plot_runs
 
@@ -110,11 +113,11 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
     first = set(__import__("wcsph_spim.io.probes_csv", fromlist=["x"]).read_probe_csv(run_dirs[0] / "probes.csv"))
     for c in column or []:
         if c not in first:
-            err.print(f"[red]error:[/red] --column {c}: not in {run_dirs[0] / 'probes.csv'}; it has "
-                      f"{sorted(first - {'time_s'})}", highlight=False)
+            err.print("[red]error:[/red] " + escape(f"--column {c}: not in {run_dirs[0] / 'probes.csv'}; it has "
+                                                    f"{sorted(first - {'time_s'})}"), highlight=False)
             raise typer.Exit(2)
     path = plot_runs(list(run_dirs), target, columns=list(column) if column else None)
-    err.print(f"wrote {path}", highlight=False)
+    err.print(escape(f"wrote {path}"), highlight=False)
 
 
 @app.command()
@@ -136,12 +139,13 @@ def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
     target = out_dir if out_dir is not None else Path("runs") / f"{loaded.case.name}_convergence"
     target.mkdir(parents=True, exist_ok=True)
     runs = cv.plan(case.resolve(), list(dx), list(cfl or []), list(dt or []), list(set_ or []), target)
-    err.print(f"{len(runs)} runs ({len(dx)} dx x {max(len(policies), 1)} step policies) in {target}", highlight=False)
-    summaries = cv.run_sweep(runs, jobs=jobs, scheduler=scheduler, log=lambda m: err.print(m, highlight=False))
+    err.print(escape(f"{len(runs)} runs ({len(dx)} dx x {max(len(policies), 1)} step policies) in {target}"),
+              highlight=False)
+    summaries = cv.run_sweep(runs, jobs=jobs, scheduler=scheduler, log=lambda m: err.print(escape(m), highlight=False))
     header, rows, notes = cv.tabulate(summaries, runs)
     cv.write_tables(target, header, rows, notes)
     cv.plot_error_vs_runtime(target, header, rows)
-    err.print(f"wrote {target / 'convergence.csv'}, convergence.md, error_vs_runtime.png", highlight=False)
+    err.print(escape(f"wrote {target / 'convergence.csv'}, convergence.md, error_vs_runtime.png"), highlight=False)
 
 
 @app.command()
@@ -149,7 +153,7 @@ def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of ca
     """List the shipped cases, one line each."""
     files = sorted(directory.glob("*.yaml"))
     if not files:
-        err.print(f"no case files in {directory}")
+        err.print(escape(f"no case files in {directory}"), highlight=False)
         raise typer.Exit(2)
     width = max(len(f.stem) for f in files)
     for f in files:

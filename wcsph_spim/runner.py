@@ -143,7 +143,6 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         csv.close()
 
     stats = loop.stats
-    wall = stats.wall_time_s
     summary = {
         "case": case.name,
         "case_file": str(loaded.path),
