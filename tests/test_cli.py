@@ -87,3 +87,18 @@ def test_error_messages_keep_their_bracketed_units(cases_dir):
     result = runner.invoke(app, ["validate", str(cases_dir / "dam_break.yaml"), "--set", "fluid.density_kg_per_m3=-5"])
     assert result.exit_code == 2
     assert "[kg/m^3]" in result.output           # not eaten as console markup
+
+
+def test_a_run_that_blows_up_stops_with_exit_3_its_cause_and_a_last_frame(cases_dir, tmp_path):
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["run", str(cases_dir / "hydrostatic_tank.yaml"), "--dx", "0.1", "--end-time", "0.5",
+                                 "--set", "time.fixed_dt_s=0.01", "--out", str(out), "--quiet"])
+    assert result.exit_code == 3
+    assert "exceeds the acoustic limit" in result.output          # warned before the run
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed" and summary["cause"] == "density_deviation"
+    assert "step" in summary["message"] and "t = " in summary["message"]
+    import h5py
+    with h5py.File(out / "fields.h5") as f:
+        frames = sorted(k for k in f if k.startswith("frame"))
+        assert f[frames[-1]].attrs["time_s"] == pytest.approx(summary["simulated_time_s"])
