@@ -51,7 +51,9 @@ class ElasticSolid:
         self.v = np.zeros((n, 2))          # velocity, staggered half a step [m/s]
         self.v[:] = self.carrier_velocity  # the whole solid starts moving with its carrier
         self.f_int = np.zeros((n, 2))
-        self.acceleration = np.zeros((n, 2))   # of the last step [m/s^2]
+        self._a = np.zeros((n, 2))             # scratch: acceleration of a step
+        self._du = np.zeros((n, 2))            # scratch: displacement increment
+        self._mass_column = self.mass[:, None]
         self.t = 0.0
         self.fixed_nodes = np.asarray(self.fixed_nodes, dtype=np.int64)
         self.free = np.ones(n, bool)
@@ -91,37 +93,25 @@ class ElasticSolid:
                                              self.domains.areas, self.lam, self.mu, self.f_int)
 
     def step(self, h: float, f_ext: np.ndarray) -> None:
-        """One central-difference step of size h (no stability check)."""
-        m = self.mass[:, None]
-        if not self._started:               # v^{1/2} = v^0 + h/2 a^0
-            a0 = (f_ext - self.f_int - self.damping_per_s * m * self.v) / m
-            a0[~self.free] = 0.0
-            self.v[self.free] += 0.5 * h * a0[self.free]
-            self.acceleration[:] = a0
-            v_half = self.v
-            self._v_previous = self.v.copy()
+        """One central-difference step of size h (no stability check); no allocation."""
+        a = self._a
+        np.subtract(f_ext, self.f_int, out=a)
+        a /= self._mass_column
+        c = self.damping_per_s
+        if not self._started:               # v^{1/2} = v^0 + h/2 a^0, damping taken at v^0
+            a -= c * self.v
+            self.v += 0.5 * h * a
             self._started = True
-            self.v[~self.free] = self.carrier_velocity
-            du = h * self.v
-            self.external_work += float(np.sum(f_ext * du))
-            self.u += du
-            self.t += h
-            self._forces()
-            return
+        elif c > 0.0:                       # c m v at mid-step: semi-implicit, unconditionally stable
+            self.v *= 1.0 - 0.5 * h * c
+            self.v += h * a
+            self.v /= 1.0 + 0.5 * h * c
         else:
-            a = (f_ext - self.f_int) / m
-            if self.damping_per_s > 0.0:      # c m v at mid-step: semi-implicit, unconditionally stable
-                self.v = ((1.0 - 0.5 * h * self.damping_per_s) * self.v + h * a) / (1.0 + 0.5 * h * self.damping_per_s)
-            else:
-                self.v += h * a
-            v_half = self.v
-        v_half[~self.free] = self.carrier_velocity
-        if self._started:
-            np.subtract(v_half, self._v_previous, out=self.acceleration)
-            self.acceleration /= h
-        self._v_previous = v_half.copy()
-        du = h * v_half
-        self.external_work += float(np.sum(f_ext * du))
+            self.v += h * a
+        self.v[~self.free] = self.carrier_velocity
+        du = self._du
+        np.multiply(self.v, h, out=du)
+        self.external_work += float(np.vdot(f_ext, du))
         self.u += du
         self.t += h
         self._forces()
