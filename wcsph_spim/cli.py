@@ -149,6 +149,43 @@ def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
 
 
 @app.command()
+def theory(case: Path = typer.Argument(..., help="case file (YAML)"),
+           out_dir: Optional[Path] = typer.Option(None, "--out", help="folder [default runs/<case name>_theory]"),
+           set_: Optional[List[str]] = SetOption, end_time: Optional[float] = EndOption,
+           stiffness: Optional[str] = typer.Option(None, "--stiffness", help="plane_strain (default) or beam"),
+           beam_theory: Optional[str] = typer.Option(None, "--beam-theory", help="EB (default) or Timoshenko"),
+           modes: Optional[int] = typer.Option(None, "--modes", help="number of dry modes [default 10]"),
+           pressure_form: Optional[str] = typer.Option(None, "--pressure-form", help="gw (default), composite or outer"),
+           after_wetting: Optional[str] = typer.Option(None, "--after-wetting",
+                                                       help="stop (default) or frozen (E39, indicative)")) -> None:
+    """Semi-analytical answer for the case's body: theory.csv (a run's probe columns) and theory.json."""
+    sets = list(set_ or [])
+    for name, value in (("stiffness", stiffness), ("beam_theory", beam_theory), ("modes", modes),
+                        ("pressure_form", pressure_form), ("after_wetting", after_wetting)):
+        if value is not None:
+            sets.append(f"theory.{name}={value}")
+    loaded = _load(case, sets, None, end_time)
+    from .analysis.hydroelastic import NoTheory, theory_for_case
+    from .analysis.hydroelastic.case_theory import reference_errors_of
+
+    try:
+        result = theory_for_case(loaded.case)
+    except NoTheory as exc:
+        err.print(f"[red]error:[/red] {escape(f'{loaded.path}: no theory for this case: {exc}')}", highlight=False)
+        raise typer.Exit(2)
+    errors = reference_errors_of(loaded, result)
+    result.info["errors"] = errors
+    target = out_dir if out_dir is not None else Path("runs") / f"{loaded.case.name}_theory"
+    csv, js = result.write(target)
+    err.print(escape(f"{result.info.get('label', result.model)}: {result.info.get('stop_reason')}; "
+                     f"wrote {csv} and {js.name}"), highlight=False)
+    for e in errors:
+        l2 = e["relative_l2"]
+        err.print(escape(f"  {e['column']} vs {e['reference']}: relative L2 = "
+                         + (f"{l2:.3g}" if l2 == l2 else "n/a (no overlap)")), highlight=False)
+
+
+@app.command()
 def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of case files")) -> None:
     """List the shipped cases, one line each."""
     files = sorted(directory.glob("*.yaml"))

@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 
 from . import __version__
-from .analysis.reference import compare, load_curve
+from .analysis.reference import Curve, compare, load_curve
 from .case.loader import CaseError, LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver, SimulationError
 from .io.atomic import write_text_atomic
@@ -54,6 +54,31 @@ def reference_errors(loaded: LoadedCase, probes_csv: Path) -> list[dict]:
         result = compare(history["time_s"], history[ref.column], curve)
         out.append({"column": ref.column, **result})
     return out
+
+
+def theory_beside_run(loaded: LoadedCase, out_dir: Path, end_time_s: float, probes_csv: Path | None) -> tuple[dict, list[dict]]:
+    """The case's theory (HYDROELASTIC.md or rigid-wedge theory) written as theory.csv/json beside
+    the run, and the run's errors against it on the theory's own time range."""
+    from .analysis.hydroelastic import NoTheory, theory_for_case
+
+    try:
+        result = theory_for_case(loaded.case, end_time_s)
+    except NoTheory as exc:
+        return {"available": False, "reason": str(exc)}, []
+    result.write(out_dir)
+    label = result.info.get("label", result.model)
+    errors = []
+    if probes_csv is not None:
+        history = read_probe_csv(probes_csv)
+        t = result.columns["time_s"]
+        for column, values in result.columns.items():
+            if column == "time_s" or column not in history:
+                continue
+            keep = np.isfinite(values)
+            curve = Curve(t[keep], values[keep], label, str(out_dir / "theory.csv"))
+            errors.append({"column": column, "source": "theory", **compare(history["time_s"], history[column], curve)})
+    return {"available": True, "model": result.model, "label": label, "file": "theory.csv",
+            "stop_time_s": result.info.get("stop_time_s"), "stop_reason": result.info.get("stop_reason")}, errors
 
 
 def fluid_summary(scene, solver: FluidSolver, stats) -> dict:
@@ -106,7 +131,8 @@ def run_case(loaded: LoadedCase, out_dir: Path,
 
     out_dir.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
-    for stale in ("summary.json", "fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5"):
+    for stale in ("summary.json", "fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5",
+                  "theory.csv", "theory.json"):
         (out_dir / stale).unlink(missing_ok=True)
 
     csv = ProbeCSV(out_dir / "probes.csv")
@@ -143,6 +169,8 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         csv.close()
 
     stats = loop.stats
+    theory, theory_errors = theory_beside_run(loaded, out_dir, case.time.end_time_s - offset,
+                                              out_dir / "probes.csv" if csv.rows > 1 else None)
     summary = {
         "case": case.name,
         "case_file": str(loaded.path),
@@ -165,7 +193,8 @@ def run_case(loaded: LoadedCase, out_dir: Path,
                        + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
            if scene.solids or scene.elastic else {}),
         "warnings": list(loaded.warnings),
-        "errors": reference_errors(loaded, out_dir / "probes.csv") if csv.rows > 1 else [],
+        "errors": (reference_errors(loaded, out_dir / "probes.csv") if csv.rows > 1 else []) + theory_errors,
+        "theory": theory,
     }
     write_text_atomic(out_dir / "summary.json", json.dumps(_finite(summary), indent=2) + "\n")
     return RunResult(summary=summary, out_dir=out_dir)

@@ -77,6 +77,16 @@ def plot_runs(run_dirs: list[Path], out_path: Path, columns: list[str] | None = 
                 except (OSError, ValueError):
                     pass
                 ax.plot(h["time_s"] * 1e3, h[column] * factor, lw=1.2, label=label)
+        for run_dir, h in histories[:1]:
+            theory = run_dir / "theory.csv"
+            if theory.is_file():
+                th = read_probe_csv(theory)
+                if column in th:
+                    try:
+                        label = json.loads((run_dir / "theory.json").read_text()).get("label", "theory")
+                    except (OSError, ValueError):
+                        label = "theory"
+                    ax.plot(th["time_s"] * 1e3, th[column] * factor, ":", color="k", lw=1.4, label=label)
         for ref in refs:
             if ref["column"] == column:
                 c = ref["curve"]

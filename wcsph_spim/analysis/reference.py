@@ -62,7 +62,10 @@ def relative_l2(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> float:
         return float("nan")
     sim_on_ref = np.interp(ref.t_s[inside], sim_t, sim_v)
     ref_v = ref.value[inside]
-    return float(np.sqrt(np.sum((sim_on_ref - ref_v) ** 2) / np.sum(ref_v ** 2)))
+    norm = np.sum(ref_v ** 2)
+    if norm == 0.0:          # e.g. a theory pressure at a point still dry: no relative measure
+        return float("nan")
+    return float(np.sqrt(np.sum((sim_on_ref - ref_v) ** 2) / norm))
 
 
 def peak(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:

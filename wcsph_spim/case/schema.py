@@ -252,6 +252,29 @@ class Output(Strict):
         None, description="simulated time between particle field frames [s]; null writes none", gt=0.0, le=100.0)
 
 
+class Theory(Strict):
+    """The semi-analytical hydroelastic reference (../shared/HYDROELASTIC.md) set beside a run of an
+    elastic wedge or panel, and the rigid-wedge theory beside a rigid wedge: `wcsph-spim theory` and
+    every run's summary use these options."""
+
+    enabled: bool = Field(True, description="compute the theory for runs of this case where a model fits it")
+    stiffness: Literal["plane_strain", "beam"] = Field(
+        "plane_strain", description="plate bending stiffness: E h^3 / (12 (1 - nu^2)) or E h^3 / 12 (E4)")
+    beam_theory: Literal["EB", "Timoshenko"] = Field("EB", description="dry modes: Euler-Bernoulli or Timoshenko (E3)")
+    modes: int = Field(10, description="number of dry modes (E5)", ge=1, le=40)
+    pressure_form: Literal["gw", "composite", "outer"] = Field(
+        "gw", description="pressure in the probe columns: outer - rho phi_x^2 / 2 (E25), jet-root composite "
+        "(E27) or linear outer (E23)")
+    geometry: Literal["exact", "projected"] = Field(
+        "exact", description="plate kinematics: exact slope (E7) or the beam laid along x")
+    after_wetting: Literal["stop", "frozen"] = Field(
+        "stop", description="at chine / full wetting stop, or go on with the contact frozen (E39, indicative)")
+    dt_s: Optional[float] = Field(None, description="RK4 step [s]; default min(0.2 us (30 / V), 0.3 / omega_N)",
+                                  gt=0.0, le=1e-3)
+    output_interval_s: Optional[float] = Field(
+        None, description="time between theory rows [s]; default 5 steps", gt=0.0, le=1.0)
+
+
 class ReferenceCurve(Strict):
     """A reference history to compare one probe column with (CASES.md, 'Error measures')."""
 
@@ -278,6 +301,7 @@ class Case(Strict):
     probes: list[Probe] = Field(default_factory=list)
     output: Output
     references: list[ReferenceCurve] = Field(default_factory=list)
+    theory: Theory = Field(default_factory=Theory, description="semi-analytical reference options")
 
     @model_validator(mode="after")
     def _cross_checks(self) -> "Case":
