@@ -101,16 +101,24 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
 def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with probes.csv, case.yaml, summary.json)"),
          out: Optional[Path] = typer.Option(None, "--out", help="image file [default <first run>/probes.png]"),
          column: Optional[List[str]] = typer.Option(None, "--column", help="probe column to plot (repeatable)"),
-         svg: bool = typer.Option(False, "--svg", help="write SVG instead of PNG")) -> None:
-    """Probe histories of one or more runs, one panel per probe, against the case's references."""
+         svg: bool = typer.Option(False, "--svg", help="write SVG instead of PNG"),
+         at: Optional[str] = typer.Option(None, "--at", help="field snapshots at these times, e.g. 1.0ms,2.0ms "
+                                          "(written as <run>/snapshot_<t>ms.png)"),
+         animate: bool = typer.Option(False, "--animate", help="GIF of every field frame (<run>/fields.gif)"),
+         region: Optional[str] = typer.Option(None, "--region", help="snapshot window x_min,x_max,y_min,y_max [m] "
+                                              "[default around the elastic solid, else everything]"),
+         size: str = typer.Option("1200x800", "--size", help="snapshot size in pixels, WIDTHxHEIGHT")) -> None:
+    """Probe histories of runs against the case's references and theory; field snapshots and a GIF."""
     for d in run_dirs:
         if not (d / "probes.csv").is_file():
             err.print(f"[red]error:[/red] {escape(str(d))}: no probes.csv (not a run directory)", highlight=False)
             raise typer.Exit(2)
+    times, window, pixels = _snapshot_options(at, region, size)
     from .analysis.plots import plot_runs
+    from .io.probes_csv import read_probe_csv
 
     target = out if out is not None else run_dirs[0] / ("probes.svg" if svg else "probes.png")
-    first = set(__import__("wcsph_spim.io.probes_csv", fromlist=["x"]).read_probe_csv(run_dirs[0] / "probes.csv"))
+    first = set(read_probe_csv(run_dirs[0] / "probes.csv"))
     for c in column or []:
         if c not in first:
             err.print("[red]error:[/red] " + escape(f"--column {c}: not in {run_dirs[0] / 'probes.csv'}; it has "
@@ -118,6 +126,50 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
             raise typer.Exit(2)
     path = plot_runs(list(run_dirs), target, columns=list(column) if column else None)
     err.print(escape(f"wrote {path}"), highlight=False)
+    if not times and not animate:
+        return
+    from .analysis.snapshots import SnapshotRenderer
+
+    for d in run_dirs:
+        try:
+            renderer = SnapshotRenderer(d, pixels, window)
+        except FileNotFoundError as exc:
+            err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False)
+            raise typer.Exit(2)
+        for t in times:
+            png, t_frame = renderer.snapshot(t, d / f"snapshot_{t * 1e3:.4g}ms.png")
+            note = "" if abs(t_frame - t) <= 1e-12 + 1e-9 * abs(t) else f" (nearest frame, t = {t_frame * 1e3:.4g} ms)"
+            err.print(escape(f"wrote {png}{note}"), highlight=False)
+        if animate:
+            err.print(escape(f"wrote {renderer.animate(d / 'fields.gif')}"), highlight=False)
+
+
+def _snapshot_options(at: Optional[str], region: Optional[str], size: str):
+    """Parse --at, --region and --size, or exit 2 naming the option."""
+    from .analysis.snapshots import parse_times
+
+    try:
+        times = parse_times(at) if at else []
+    except ValueError as exc:
+        err.print(f"[red]error:[/red] {escape(f'--at {at}: {exc}')}", highlight=False)
+        raise typer.Exit(2)
+    window = None
+    if region:
+        try:
+            window = tuple(float(v) for v in region.split(","))
+            assert len(window) == 4 and window[0] < window[1] and window[2] < window[3]
+        except (ValueError, AssertionError):
+            err.print(f"[red]error:[/red] {escape(f'--region {region}: give x_min,x_max,y_min,y_max in m with min < max')}",
+                      highlight=False)
+            raise typer.Exit(2)
+    try:
+        w, h = (int(v) for v in size.lower().split("x"))
+        assert 64 <= w <= 8000 and 64 <= h <= 8000
+    except (ValueError, AssertionError):
+        err.print(f"[red]error:[/red] {escape(f'--size {size}: give WIDTHxHEIGHT in pixels, 64-8000 each')}",
+                  highlight=False)
+        raise typer.Exit(2)
+    return times, window, (w, h)
 
 
 @app.command()
