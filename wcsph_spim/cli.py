@@ -54,12 +54,19 @@ def validate(case: Path = typer.Argument(..., help="case file (YAML)"),
 
 
 @app.command()
-def run(case: Path = typer.Argument(..., help="case file (YAML)"),
+def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with --resume, default the run's own"),
         out_dir: Optional[Path] = typer.Option(None, "--out", help="run directory [default runs/<case name>]"),
         set_: Optional[List[str]] = SetOption, dx: Optional[float] = DxOption,
         end_time: Optional[float] = EndOption,
+        resume: Optional[Path] = typer.Option(None, "--resume", help="continue the run in this directory from its "
+                                              "last checkpoint (only --end-time may change)"),
         quiet: bool = typer.Option(False, "--quiet", help="no progress bar")) -> None:
     """Run a case and write case.yaml, probes.csv, fields.xdmf/.h5 and summary.json."""
+    if resume is not None:
+        case, set_, out_dir = _resume_source(resume, case, set_, dx, out_dir)
+    elif case is None:
+        err.print("[red]error:[/red] give a case file, or --resume RUN_DIR", highlight=False)
+        raise typer.Exit(2)
     loaded = _load(case, set_, dx, end_time)
     from .runner import run_case   # numba kernels load only when a run needs them
 
@@ -76,7 +83,7 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
             bar.update(task, completed=t_s, t_ms=t_s * 1e3, step=step)
 
         try:
-            result = run_case(loaded, target, progress=progress)
+            result = run_case(loaded, target, progress=progress, resume=resume is not None)
         except CaseError as exc:
             err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
             raise typer.Exit(2)
@@ -94,7 +101,22 @@ def run(case: Path = typer.Argument(..., help="case file (YAML)"),
                          + (f"{l2:.3g}" if l2 is not None else "n/a (no overlap)")), highlight=False)
     if not result.completed:
         err.print(f"[red]stopped:[/red] {escape(str(s['cause']))}: {escape(str(s['message']))}", highlight=False)
-        raise typer.Exit(3)
+        raise typer.Exit(130 if s["status"] == "interrupted" else 3)
+
+
+def _resume_source(run_dir: Path, case: Optional[Path], sets, dx, out_dir):
+    """The case file and overrides a run was started with (from its checkpoint)."""
+    from .io.checkpoint import FILE, read_checkpoint
+
+    if not (run_dir / FILE).is_file():
+        err.print(f"[red]error:[/red] {escape(f'--resume {run_dir}: no {FILE} there (nothing to resume)')}",
+                  highlight=False)
+        raise typer.Exit(2)
+    if sets or dx is not None or (out_dir is not None and out_dir != run_dir):
+        err.print("[red]error:[/red] --resume takes the case as it was; only --end-time may change", highlight=False)
+        raise typer.Exit(2)
+    meta = read_checkpoint(run_dir)["meta"]
+    return (case or Path(meta["case_file"])), list(meta["overrides"]), run_dir
 
 
 @app.command()

@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import json
 import platform
+import signal
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -21,13 +24,15 @@ from .analysis.reference import Curve, compare, load_curve
 from .case.loader import CaseError, LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver, SimulationError
 from .io.atomic import write_text_atomic
+from .io.checkpoint import FILE as CHECKPOINT_FILE
+from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint
 from .io.fields import ParticleFieldWriter
 from .io.probes_csv import ProbeCSV, read_probe_csv
 from .io.solid_fields import SolidFieldWriter
 from .solid.mesh import MeshError
 from .observers import FieldRecorder, ProbeRecorder, build_probes
 from .scene import build_scene
-from .timeloop import TimeLoop
+from .timeloop import Interrupted, TimeLoop
 
 
 @dataclass
@@ -116,10 +121,53 @@ def momentum_check(e) -> dict:
             "momentum_mismatch": float(np.linalg.norm(received - felt) / scale) if scale > 0 else None}
 
 
+def _comparable(case) -> dict:
+    """The case as a resumed run must find it: everything but the end time."""
+    d = case.model_dump(mode="json")
+    d["time"]["end_time_s"] = None
+    return d
+
+
+def _resume_payload(loaded: LoadedCase, out_dir: Path) -> dict:
+    if not (out_dir / CHECKPOINT_FILE).is_file():
+        raise CaseError(f"{out_dir}: no {CHECKPOINT_FILE} to resume from (checkpoints are written every "
+                        f"output.checkpoint_interval_steps steps and on SIGINT / SIGTERM)")
+    payload = read_checkpoint(out_dir)
+    if payload["meta"]["case"] != _comparable(loaded.case):
+        raise CaseError(f"{out_dir}: the checkpoint was written for another version of the case "
+                        f"(only time.end_time_s may change on --resume); case file {loaded.path}")
+    if payload["meta"]["t_s"] >= loaded.case.time.end_time_s:
+        raise CaseError(f"{out_dir}: the checkpoint is at t = {payload['meta']['t_s']:.6g} s, not before "
+                        f"time.end_time_s = {loaded.case.time.end_time_s:g} s; give a later --end-time")
+    return payload
+
+
+@contextmanager
+def _stop_on_signals(loop: TimeLoop):
+    """SIGINT / SIGTERM ask the loop to checkpoint and stop; a second SIGINT interrupts at once."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def ask(signum, frame):
+        if loop.stop_requested and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        loop.stop_requested = True
+
+    old = {s: signal.signal(s, ask) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
 def run_case(loaded: LoadedCase, out_dir: Path,
-             progress: Callable[[float, int], None] | None = None) -> RunResult:
+             progress: Callable[[float, int], None] | None = None, resume: bool = False) -> RunResult:
+    """Run a case into out_dir; `resume` continues from out_dir's checkpoint (same case, any end time)."""
     case = loaded.case
     started = time.time()
+    payload = _resume_payload(loaded, out_dir) if resume else None
     try:
         scene = build_scene(case, loaded.directory)
     except MeshError as exc:
@@ -131,21 +179,21 @@ def run_case(loaded: LoadedCase, out_dir: Path,
 
     out_dir.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
-    for stale in ("summary.json", "fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5",
-                  "theory.csv", "theory.json"):
+    for stale in ("summary.json", "theory.csv", "theory.json") + (() if resume else (
+            "fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5", CHECKPOINT_FILE)):
         (out_dir / stale).unlink(missing_ok=True)
 
-    csv = ProbeCSV(out_dir / "probes.csv")
+    csv = ProbeCSV(out_dir / "probes.csv", resume=resume)
     observers = [ProbeRecorder(build_probes(scene), csv, [c for p in case.probes for c in p.columns], offset)]
     field_writer, solid_writers = None, []
     if case.output.field_interval_s is not None:
         if solver is not None:
-            field_writer = ParticleFieldWriter(out_dir)
+            field_writer = ParticleFieldWriter(out_dir, resume=resume)
             observers.append(FieldRecorder(field_writer, case.output.field_interval_s, offset))
         all_solids = scene.solids + [e.body for e in scene.elastic]
         for body in all_solids:
             stem = "solid" if len(all_solids) == 1 else f"solid_{body.name}"
-            writer = SolidFieldWriter(out_dir, body.mesh.nodes, body.mesh.triangles, stem)
+            writer = SolidFieldWriter(out_dir, body.mesh.nodes, body.mesh.triangles, stem, resume=resume)
             solid_writers.append((writer, body))
             observers.append(FieldRecorder(writer, case.output.field_interval_s, offset,
                                            frame=lambda loop, b=body: b.solver))
@@ -155,10 +203,24 @@ def run_case(loaded: LoadedCase, out_dir: Path,
                     observers=observers, bodies=scene.bodies, solids=scene.solids, elastic=scene.elastic,
                     reorder_interval_steps=case.time.reorder_interval_steps,
                     progress=progress,
-                    track_impulse=any(p.kind == "impulse" for p in case.probes))
+                    track_impulse=any(p.kind == "impulse" for p in case.probes),
+                    checkpoint_interval_steps=case.output.checkpoint_interval_steps)
+    meta = {"case": _comparable(case), "case_file": str(loaded.path), "overrides": list(loaded.overrides)}
+    loop.checkpoint = lambda lp: write_checkpoint(out_dir, lp, {**meta, "t_s": lp.t_s, "step": lp.step})
+    if payload is not None:
+        restore_loop(loop, payload)
+        loop.end_time_s, loop.stop_requested = case.time.end_time_s, False
+        csv.reopen()
+        for writer in [field_writer] + [w for w, _ in solid_writers]:
+            if writer is not None:
+                writer.reopen()
     status, cause, message = "completed", None, None
     try:
-        loop.run()
+        with _stop_on_signals(loop):
+            loop.run(resume=resume)
+    except Interrupted as exc:
+        status, cause = "interrupted", "signal"
+        message = f"{exc}; checkpoint written: continue with `wcsph-spim run --resume {out_dir}`"
     except SimulationError as exc:
         status, cause, message = "failed", exc.cause, str(exc)
         if field_writer is not None:
@@ -179,6 +241,7 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         "package_version": __version__,
         "python": platform.python_version(),
         "status": status,
+        "resumed_from_s": payload["meta"]["t_s"] if payload is not None else None,
         "cause": cause,
         "message": message,
         "started_unix_s": started,

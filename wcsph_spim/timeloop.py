@@ -55,12 +55,19 @@ class TimeLoop:
     progress: Callable[[float, int], None] | None = None
     stats: LoopStats = field(default_factory=LoopStats)
     track_impulse: bool = False     # accumulate group_impulse (only when a probe asks for it)
+    checkpoint_interval_steps: int | None = None
+    checkpoint: Callable[["TimeLoop"], None] | None = None   # writes the state (io/checkpoint.py)
 
     def __post_init__(self) -> None:
         groups = self.solver.rates.group_accel.shape[1] if self.solver is not None else 0
         self.group_impulse = np.zeros((groups, 2))
         self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
         self._elastic_loads = [np.zeros_like(e.body.solver.u) for e in self.elastic]
+        self.step = 0                 # the loop's own position: part of a checkpoint
+        self.n_samples = 0
+        self.next_sample = self.sample_interval_s
+        self.rates_current = False    # fluid rates (and cell list) belong to the present state
+        self.stop_requested = False   # set by a signal handler: checkpoint, then stop
 
     def _all_solids(self):
         return list(self.solids) + [e.body for e in self.elastic]
@@ -163,65 +170,85 @@ class TimeLoop:
         for obs in self.observers:
             obs.sample(self.stats.t_s, self)
 
-    def run(self) -> LoopStats:
+    def run(self, resume: bool = False) -> LoopStats:
+        """From t = 0, or (resume) from the state a checkpoint restored into this loop."""
         solver, stats = self.solver, self.stats
         start = time.perf_counter()
+        wall_before = stats.wall_time_s if resume else 0.0
         last_progress = -1.0
         eps = 1e-12 * max(self.end_time_s, 1.0)
-        n_samples = 0
-        step = 0
-        rates_current = False     # fluid rates (and cell list) belong to the present state
         try:
-            if solver is not None:
-                solver.sort_fluid_by_cell()
-                solver.evaluate()
-                rates_current = True
-            self._sample()
-            next_sample = self.sample_interval_s
+            if not resume:
+                if solver is not None:
+                    solver.sort_fluid_by_cell()
+                    solver.evaluate()
+                    self.rates_current = True
+                self._sample()
+                self.next_sample = self.sample_interval_s
             while stats.t_s < self.end_time_s - eps:
-                forces = None
-                if solver is not None:
-                    if step % self.reorder_interval_steps == 0 and step > 0:
-                        solver.sort_fluid_by_cell()
-                        rates_current = False
-                    if not rates_current:
-                        solver.evaluate()
-                    forces = solver.group_forces() if self.bodies else None
-                dt = self._stable_dt()
-                if not dt > self.dt_floor_s:
-                    raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
-                                          f"{self.dt_floor_s:g} s at t = {stats.t_s:.6g} s, step {step}")
-                # reach the next sample (or the end) in equal steps no longer than dt
-                remaining = min(next_sample, self.end_time_s) - stats.t_s
-                dt = remaining / math.ceil(remaining / dt - 1e-9)
-                t_n = stats.t_s
-                if solver is not None:
-                    self._fluid_step(t_n, dt, forces)
-                    rates_current = False
-                self._solid_step(t_n, dt)
-                stats.t_s += dt
-                step += 1
-                stats.steps = step
-                stats.dt_min_s = min(stats.dt_min_s, dt)
-                stats.dt_max_s = max(stats.dt_max_s, dt)
-                self._guard(step)
-                if stats.t_s >= next_sample - eps:
-                    n_samples += 1
-                    if abs(stats.t_s - next_sample) <= eps:
-                        stats.t_s = next_sample   # remove round-off so samples fall on the grid
-                    if solver is not None:
-                        solver.evaluate()         # probes read pressures and the cell list of this state
-                        rates_current = True
-                    self._check_at_sample(step)
-                    self._sample()
-                    next_sample = (n_samples + 1) * self.sample_interval_s
+                if self.stop_requested:
+                    if self.checkpoint is not None:
+                        stats.wall_time_s = wall_before + time.perf_counter() - start
+                        self.checkpoint(self)
+                    raise Interrupted(f"stopped by a signal at t = {stats.t_s:.6g} s, step {self.step}")
+                self._one_step(eps)
+                if self.checkpoint is not None and self.checkpoint_interval_steps \
+                        and self.step % self.checkpoint_interval_steps == 0:
+                    stats.wall_time_s = wall_before + time.perf_counter() - start
+                    self.checkpoint(self)
                 if self.progress is not None:
                     now = time.perf_counter()
                     if now - last_progress > 0.25:
-                        self.progress(stats.t_s, step)
+                        self.progress(stats.t_s, self.step)
                         last_progress = now
+            stats.wall_time_s = wall_before + time.perf_counter() - start
+            if self.checkpoint is not None and self.checkpoint_interval_steps:
+                self.checkpoint(self)     # a finished run can be extended: run --resume --end-time LATER
         finally:
-            stats.wall_time_s = time.perf_counter() - start
+            stats.wall_time_s = wall_before + time.perf_counter() - start
         if self.progress is not None:
-            self.progress(stats.t_s, step)
+            self.progress(stats.t_s, self.step)
         return stats
+
+    def _one_step(self, eps: float) -> None:
+        solver, stats = self.solver, self.stats
+        forces = None
+        if solver is not None:
+            if self.step % self.reorder_interval_steps == 0 and self.step > 0:
+                solver.sort_fluid_by_cell()
+                self.rates_current = False
+            if not self.rates_current:
+                solver.evaluate()
+            forces = solver.group_forces() if self.bodies else None
+        dt = self._stable_dt()
+        if not dt > self.dt_floor_s:
+            raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
+                                  f"{self.dt_floor_s:g} s at t = {stats.t_s:.6g} s, step {self.step}")
+        # reach the next sample (or the end) in equal steps no longer than dt
+        remaining = min(self.next_sample, self.end_time_s) - stats.t_s
+        dt = remaining / math.ceil(remaining / dt - 1e-9)
+        t_n = stats.t_s
+        if solver is not None:
+            self._fluid_step(t_n, dt, forces)
+            self.rates_current = False
+        self._solid_step(t_n, dt)
+        stats.t_s += dt
+        self.step += 1
+        stats.steps = self.step
+        stats.dt_min_s = min(stats.dt_min_s, dt)
+        stats.dt_max_s = max(stats.dt_max_s, dt)
+        self._guard(self.step)
+        if stats.t_s >= self.next_sample - eps:
+            self.n_samples += 1
+            if abs(stats.t_s - self.next_sample) <= eps:
+                stats.t_s = self.next_sample   # remove round-off so samples fall on the grid
+            if solver is not None:
+                solver.evaluate()         # probes read pressures and the cell list of this state
+                self.rates_current = True
+            self._check_at_sample(self.step)
+            self._sample()
+            self.next_sample = (self.n_samples + 1) * self.sample_interval_s
+
+
+class Interrupted(Exception):
+    """The run was asked to stop (SIGINT / SIGTERM); a checkpoint was written first."""

@@ -250,6 +250,9 @@ class Output(Strict):
     probe_interval_s: float = Field(description="simulated time between probe samples [s]", gt=0.0, le=100.0)
     field_interval_s: Optional[float] = Field(
         None, description="simulated time between particle field frames [s]; null writes none", gt=0.0, le=100.0)
+    checkpoint_interval_steps: Optional[int] = Field(
+        1000, description="steps between checkpoints (run --resume continues from the last); null: only on "
+        "SIGINT / SIGTERM", ge=1, le=10**9)
 
 
 class Theory(Strict):

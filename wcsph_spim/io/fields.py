@@ -19,12 +19,23 @@ KIND_FLUID = 0
 KIND_DUMMY = 1
 
 
+def drop_frames_after(h5_path: Path, keep: int) -> None:
+    """Delete the frames a resumed run will write again (index >= keep)."""
+    with h5py.File(h5_path, "a") as h5:
+        for name in [k for k in h5 if k.startswith("frame_") and int(k[6:]) >= keep]:
+            del h5[name]
+
+
 class ParticleFieldWriter:
-    def __init__(self, directory: Path, stem: str = "fields"):
+    """`resume=True` keeps the file; `reopen` (after a checkpoint restored `times`) drops later frames."""
+
+    def __init__(self, directory: Path, stem: str = "fields", resume: bool = False):
         self.h5_path = directory / f"{stem}.h5"
         self.xdmf_path = directory / f"{stem}.xdmf"
         self.times: list[float] = []
         self.n = 0
+        if resume:
+            return
         with h5py.File(self.h5_path, "w") as h5:
             h5.attrs["description"] = "wcsph-spim particle frames; SI units; kind 0 fluid, 1 dummy (wall/body)"
 
@@ -46,6 +57,10 @@ class ParticleFieldWriter:
             g.create_dataset("density_kg_per_m3", data=state.rho)
             g.create_dataset("kind", data=kind)
         self.times.append(t_s)
+        self._write_index()
+
+    def reopen(self) -> None:
+        drop_frames_after(self.h5_path, len(self.times))
         self._write_index()
 
     def _write_index(self) -> None:

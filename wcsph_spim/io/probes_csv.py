@@ -7,15 +7,34 @@ from pathlib import Path
 
 
 class ProbeCSV:
-    def __init__(self, path: Path):
+    """`resume=True` keeps the file: `start` checks its header, `reopen` (after a checkpoint has
+    restored `rows`) cuts it back to those rows and appends from there."""
+
+    def __init__(self, path: Path, resume: bool = False):
         self.path = path
         self._fh = None
         self.rows = 0
+        self.resume = resume
 
     def start(self, columns: list[str]) -> None:
+        if self.resume:
+            with open(self.path, encoding="utf-8") as fh:
+                header = fh.readline().strip().split(",")
+            if header != columns:
+                raise ValueError(f"{self.path}: its columns {header} are not this case's {columns}")
+            return
         self._fh = open(self.path, "w", encoding="utf-8", newline="")
         self._fh.write(",".join(columns) + "\n")
         self._fh.flush()
+
+    def reopen(self) -> None:
+        with open(self.path, encoding="utf-8") as fh:
+            lines = fh.readlines()[: 1 + self.rows]
+        if len(lines) < 1 + self.rows:
+            raise ValueError(f"{self.path}: {len(lines) - 1} rows, the checkpoint expects {self.rows}")
+        with open(self.path, "w", encoding="utf-8", newline="") as fh:
+            fh.writelines(lines)
+        self._fh = open(self.path, "a", encoding="utf-8", newline="")
 
     def write(self, row: list[float]) -> None:
         self._fh.write(",".join(f"{v:.10g}" for v in row) + "\n")

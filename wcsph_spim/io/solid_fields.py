@@ -10,15 +10,19 @@ import h5py
 import numpy as np
 
 from .atomic import write_text_atomic
+from .fields import drop_frames_after
 
 
 class SolidFieldWriter:
-    def __init__(self, directory: Path, nodes: np.ndarray, triangles: np.ndarray, stem: str = "solid"):
+    def __init__(self, directory: Path, nodes: np.ndarray, triangles: np.ndarray, stem: str = "solid",
+                 resume: bool = False):
         self.h5_path = directory / f"{stem}.h5"
         self.xdmf_path = directory / f"{stem}.xdmf"
         self.n_nodes = len(nodes)
         self.n_cells = len(triangles)
         self.times: list[float] = []
+        if resume:
+            return
         with h5py.File(self.h5_path, "w") as h5:
             h5.attrs["description"] = "wcsph-spim solid frames; SI units; reference mesh in /mesh"
             h5.create_dataset("mesh/reference_position_m", data=np.column_stack([nodes, np.zeros(len(nodes))]))
@@ -37,6 +41,10 @@ class SolidFieldWriter:
             g.create_dataset("velocity_m_per_s", data=np.hstack([solid.v, zeros]))
             g.create_dataset("von_mises_Pa", data=solid.nodal_von_mises())
         self.times.append(t_s)
+        self._write_index()
+
+    def reopen(self) -> None:
+        drop_frames_after(self.h5_path, len(self.times))
         self._write_index()
 
     def _write_index(self) -> None:

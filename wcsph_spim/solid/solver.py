@@ -77,7 +77,9 @@ class ElasticSolid:
         m = np.repeat(self.mass, 2)[free_dofs]
         s = sp.diags(1.0 / np.sqrt(m))
         A = (s @ Kf @ s).tocsc()
-        w2 = eigsh(A, k=1, which="LA", return_eigenvectors=False, tol=1e-8)[0]
+        # a fixed start vector: ARPACK's random one makes the step differ in the last digits between runs
+        start = np.linspace(1.0, 2.0, A.shape[0])
+        w2 = eigsh(A, k=1, which="LA", return_eigenvectors=False, tol=1e-8, v0=start)[0]
         return 2.0 / math.sqrt(w2)
 
     @property

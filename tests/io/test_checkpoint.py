@@ -1,0 +1,165 @@
+"""Checkpoints and restart: a resumed run repeats the run never stopped; a signal checkpoints and
+stops; a killed run leaves readable outputs."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from tests.conftest import CASES
+from wcsph_spim.case.loader import load_case
+from wcsph_spim.cli import app
+from wcsph_spim.io.checkpoint import read_checkpoint
+from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.runner import run_case
+
+runner = CliRunner()
+DAM = CASES / "dam_break.yaml"
+WEDGE = CASES / "scolan_wedge.yaml"
+
+
+def final_state(run_dir: Path) -> dict:
+    return read_checkpoint(run_dir)["state"]
+
+
+def assert_same_state(a: dict, b: dict, rtol: float) -> None:
+    """Every saved array and number equal (rtol 0: bitwise), wall time aside."""
+    assert a.keys() == b.keys()
+    for obj in a:
+        for name, va in a[obj].items():
+            if obj == "stats" and name == "wall_time_s":
+                continue
+            vb = b[obj][name]
+            if dataclasses.is_dataclass(va):
+                va, vb = dataclasses.asdict(va), dataclasses.asdict(vb)
+                va.pop("wall_time_s", None)
+                vb.pop("wall_time_s", None)
+            items = va.items() if isinstance(va, dict) else enumerate(va) if isinstance(va, list) else [(None, va)]
+            for key, x in items:
+                y = vb[key] if key is not None else vb
+                if isinstance(x, np.ndarray) and x.dtype.kind == "f":
+                    np.testing.assert_allclose(y, x, rtol=rtol, atol=0, err_msg=f"{obj}.{name}")
+                elif isinstance(x, np.ndarray):
+                    assert np.array_equal(x, y), f"{obj}.{name}"
+                elif isinstance(x, float) and rtol:
+                    assert y == pytest.approx(x, rel=rtol, abs=1e-300), f"{obj}.{name}"
+                else:
+                    assert x == y, f"{obj}.{name}"
+
+
+def split_run(case: Path, overrides: list[str], t_mid: float, t_end: float, root: Path):
+    """One run to t_end, and one to t_mid resumed to t_end (checkpoint every 7 steps)."""
+    sets = overrides + ["output.checkpoint_interval_steps=7"]
+    whole = run_case(load_case(case, sets + [f"time.end_time_s={t_end}"]), root / "whole")
+    first = run_case(load_case(case, sets + [f"time.end_time_s={t_mid}"]), root / "split")
+    resumed = run_case(load_case(case, sets + [f"time.end_time_s={t_end}"]), root / "split", resume=True)
+    return whole, first, resumed
+
+
+@pytest.mark.parametrize("case,overrides,t_mid,t_end", [
+    (DAM, ["discretisation.dx_m=0.1"], 0.1, 0.2),
+    (WEDGE, ["discretisation.dx_m=0.04", "output.field_interval_s=1e-4"], 2e-4, 4e-4),   # fluid + elastic solid
+])
+def test_resumed_run_equals_the_run_never_stopped_bitwise_on_one_thread(case, overrides, t_mid, t_end, tmp_path):
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        whole, first, resumed = split_run(case, overrides, t_mid, t_end, tmp_path)
+    finally:
+        numba.set_num_threads(threads)
+    assert first.summary["status"] == resumed.summary["status"] == "completed"
+    assert resumed.summary["resumed_from_s"] == pytest.approx(t_mid)
+    assert (tmp_path / "whole" / "probes.csv").read_text() == (tmp_path / "split" / "probes.csv").read_text()
+    assert_same_state(final_state(tmp_path / "whole"), final_state(tmp_path / "split"), rtol=0.0)
+    assert resumed.summary["steps"] == whole.summary["steps"]
+
+
+def test_resumed_run_on_all_threads_agrees_to_1e_10(tmp_path):
+    split_run(DAM, ["discretisation.dx_m=0.1"], 0.1, 0.2, tmp_path)
+    a, b = read_probe_csv(tmp_path / "whole" / "probes.csv"), read_probe_csv(tmp_path / "split" / "probes.csv")
+    for column in a:
+        np.testing.assert_allclose(b[column], a[column], rtol=1e-10, atol=1e-12)
+    assert_same_state(final_state(tmp_path / "whole"), final_state(tmp_path / "split"), rtol=1e-10)
+
+
+def test_resume_refuses_a_changed_case_or_a_folder_without_checkpoint(tmp_path):
+    run_dir = tmp_path / "r"
+    ok = runner.invoke(app, ["run", str(DAM), "--dx", "0.1", "--end-time", "0.05", "--out", str(run_dir), "--quiet"])
+    assert ok.exit_code == 0, ok.output
+    changed = runner.invoke(app, ["run", "--resume", str(run_dir), "--set", "fluid.artificial_viscosity_alpha=0.2"])
+    assert changed.exit_code == 2 and "only --end-time" in changed.output
+    early = runner.invoke(app, ["run", "--resume", str(run_dir), "--end-time", "0.01"])
+    assert early.exit_code == 2 and "later --end-time" in " ".join(early.output.split())
+    empty = runner.invoke(app, ["run", "--resume", str(tmp_path)])
+    assert empty.exit_code == 2 and "nothing to resume" in " ".join(empty.output.split())
+
+
+def _start(run_dir: Path, end_time: str, env_threads: str = "1") -> subprocess.Popen:
+    env = {**os.environ, "NUMBA_NUM_THREADS": env_threads}
+    return subprocess.Popen([sys.executable, "-m", "wcsph_spim", "run", str(DAM), "--dx", "0.04",
+                             "--end-time", end_time, "--set", "output.field_interval_s=0.02", "--quiet",
+                             "--out", str(run_dir)], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+
+
+def _wait_for_rows(path: Path, rows: int, proc: subprocess.Popen, timeout_s: float = 120.0) -> None:
+    t0 = time.time()
+    while time.time() - t0 < timeout_s:
+        if path.is_file() and len(path.read_text().splitlines()) > rows:
+            return
+        assert proc.poll() is None, proc.stdout.read().decode()
+        time.sleep(0.1)
+    raise AssertionError(f"{path}: fewer than {rows} rows after {timeout_s} s")
+
+
+def test_sigint_checkpoints_and_stops_and_resume_finishes_the_run(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = _start(run_dir, "0.5")
+    _wait_for_rows(run_dir / "probes.csv", 20, proc)
+    proc.send_signal(signal.SIGINT)
+    out = proc.communicate(timeout=120)[0].decode()
+    assert proc.returncode == 130, out
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and "--resume" in summary["message"]
+    t_stop = read_checkpoint(run_dir)["meta"]["t_s"]
+    assert 0.0 < t_stop < 0.5
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    resumed = subprocess.run([sys.executable, "-m", "wcsph_spim", "run", "--resume", str(run_dir), "--quiet"],
+                             env=env, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    whole = tmp_path / "whole"
+    assert _start(whole, "0.5").wait(timeout=300) == 0
+    assert (whole / "probes.csv").read_text() == (run_dir / "probes.csv").read_text()   # one thread: bitwise
+    import meshio
+    with meshio.xdmf.TimeSeriesReader(str(run_dir / "fields.xdmf")) as reader:
+        _, _ = reader.read_points_cells()
+        assert reader.num_steps == 26                                           # 0, 0.02, ..., 0.5 s, no duplicates
+
+
+def test_killed_run_leaves_readable_outputs(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = _start(run_dir, "0.6", env_threads="2")
+    _wait_for_rows(run_dir / "probes.csv", 30, proc)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=60)
+    history = read_probe_csv(run_dir / "probes.csv")
+    assert history["time_s"].size >= 30 and np.all(np.diff(history["time_s"]) > 0)
+    import h5py
+    import meshio
+    with meshio.xdmf.TimeSeriesReader(str(run_dir / "fields.xdmf")) as reader:
+        points, _ = reader.read_points_cells()
+        for k in range(reader.num_steps):
+            t, data, _ = reader.read_data(k)
+            assert np.isfinite(data["pressure_Pa"]).all()
+    with h5py.File(run_dir / "fields.h5", "r") as h5:
+        assert sum(1 for k in h5 if k.startswith("frame_")) >= reader.num_steps
