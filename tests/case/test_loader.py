@@ -90,3 +90,21 @@ def test_yaml_syntax_error_names_the_line(tmp_path):
     path.write_text("name: x\nfluid: [unclosed\n")
     with pytest.raises(CaseError, match=r"broken.yaml: not valid YAML at line"):
         load_case(path)
+
+
+@pytest.mark.parametrize("case,overrides,words", [
+    ("scolan_wedge.yaml", ["solids.0.mesh.thickness_m=-0.04"], ["thickness_m", "greater than 0"]),
+    ("scolan_wedge.yaml", ["solids.0.material.poisson_ratio=0.5"], ["poisson_ratio", "less than 0.5"]),
+    ("zhao_wedge.yaml", ["bodies.0.x_m=5"], ["bodies.0", "outside the tank"]),
+    ("scolan_wedge.yaml", ["probes.1.x_m=2.5"], ["probes.1 (B)", "outside solid 'wedge'"]),
+    ("scolan_wedge.yaml", ["probes.2.y_m=0.2"], ["probes.2 (C)", "not on the surface"]),
+    ("zhao_wedge.yaml", ["probes=[{kind: body_pressure, name: P, body: wedge, x_m: 0.0, y_m: -0.1}]",
+                         "references=[]"], ["probes.0 (P)", "outline of body 'wedge'"]),
+    ("hydrostatic_tank.yaml", ["probes.0.y_m=5"], ["probes.0", "outside the tank"]),
+    ("dam_break.yaml", ["output.probe_interval_s=1e-12"], ["output.probe_interval_s", "at most 1e7"]),
+])
+def test_out_of_range_physics_is_refused_naming_the_field(cases_dir, case, overrides, words):
+    with pytest.raises(CaseError) as exc:
+        load_case(cases_dir / case, overrides)
+    for w in words:
+        assert w in str(exc.value)

@@ -13,6 +13,7 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
+from . import geometry_checks as checks
 from .body_schema import Body
 from .schema_base import Strict
 from .solid_schema import Solid
@@ -323,6 +324,13 @@ class Case(Strict):
                                  f"but the solids are {solid_names}")
             if self.fluid is None and probe.kind not in ("deflection", "solid_energy"):
                 raise ValueError(f"probes.{i} ({probe.name}): a '{probe.kind}' probe needs fluid")
+            if probe.kind in ("deflection", "solid_pressure"):
+                problem = checks.solid_probe_problem(self, i, probe, self.discretisation.dx_m)
+                if problem:
+                    raise ValueError(problem)
+        problem = checks.output_problem(self)
+        if problem:
+            raise ValueError(problem)
         if self.fluid is None:
             return self
         d = self.discretisation
@@ -360,6 +368,10 @@ class Case(Strict):
             if hasattr(probe, "body") and probe.body not in body_names:
                 raise ValueError(f"probes.{i} ({probe.name}) observes body '{probe.body}', "
                                  f"but the bodies are {body_names}")
+            if isinstance(probe, BodyPressureProbe) and probe.body in body_names:
+                problem = checks.body_probe_problem(self, i, probe)
+                if problem:
+                    raise ValueError(problem)
             if isinstance(probe, ImpulseProbe) and probe.target not in ["tank"] + body_names:
                 raise ValueError(f"probes.{i}.target = '{probe.target}': must be 'tank' or one of the bodies {body_names}")
         columns = {c for p in self.probes for c in p.columns}

@@ -1,0 +1,78 @@
+"""Checks of where probes sit, done at validation so that a misplaced probe is refused with its
+field named before anything runs: a deflection probe must lie in its solid, a surface-pressure
+probe on its solid's surface, a body-pressure probe on its body's outline (within one node
+spacing / one dx). File meshes are checked when the scene is built."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def _plates(mesh) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
+    """(origin of the bottom face, unit tangent, length, thickness) of each straight plate."""
+    if mesh.kind == "plate":
+        a = math.radians(mesh.inclination_deg)
+        return [(np.array(mesh.origin_m), np.array([math.cos(a), math.sin(a)]), mesh.length_m, mesh.thickness_m)]
+    b = math.radians(mesh.deadrise_deg)
+    keel = np.array(mesh.keel_m)
+    L = mesh.plate_length_m
+    chine_left = keel + L * np.array([-math.cos(b), math.sin(b)])
+    return [(keel, np.array([math.cos(b), math.sin(b)]), L, mesh.thickness_m),
+            (chine_left, np.array([math.cos(b), -math.sin(b)]), L, mesh.thickness_m)]
+
+
+def _distances(point, plate) -> tuple[float, float]:
+    """(distance outside the plate's rectangle, distance to its outline) of a point."""
+    origin, t, length, thick = plate
+    n = np.array([-t[1], t[0]])
+    d = np.asarray(point) - origin
+    s, h = float(d @ t), float(d @ n)
+    outside = math.hypot(max(-s, 0.0, s - length), max(-h, 0.0, h - thick))
+    if outside > 0.0:
+        return outside, outside
+    return 0.0, min(s, length - s, h, thick - h)
+
+
+def solid_probe_problem(case, index: int, probe, spacing: float) -> str | None:
+    solid = next(s for s in case.solids if s.name == probe.solid)
+    if solid.mesh.kind == "file":
+        return None
+    tol = 0.5 * (solid.mesh.node_spacing_m or spacing) + 1e-9
+    where = f"probes.{index} ({probe.name}) at ({probe.x_m}, {probe.y_m}) m"
+    dist = [_distances((probe.x_m, probe.y_m), p) for p in _plates(solid.mesh)]
+    if probe.kind == "deflection" and min(d[0] for d in dist) > tol:
+        return f"{where} is outside solid '{solid.name}' (by {min(d[0] for d in dist):.3g} m)"
+    if probe.kind == "solid_pressure" and min(max(d) for d in dist) > tol:
+        return (f"{where} is not on the surface of solid '{solid.name}' (off by {min(max(d) for d in dist):.3g} m; "
+                f"allowed half a node spacing, {tol:.3g} m)")
+    return None
+
+
+def body_probe_problem(case, index: int, probe) -> str | None:
+    body = next(b for b in case.bodies if b.name == probe.body)
+    v = np.array(body.body_vertices(), dtype=float)
+    p = np.array([probe.x_m, probe.y_m])
+    best = math.inf
+    for a, b in zip(v, np.roll(v, -1, axis=0)):
+        ab = b - a
+        u = min(max(float((p - a) @ ab) / float(ab @ ab), 0.0), 1.0)
+        best = min(best, float(np.linalg.norm(a + u * ab - p)))
+    tol = case.discretisation.dx_m
+    if best > tol:
+        return (f"probes.{index} ({probe.name}) at ({probe.x_m}, {probe.y_m}) m (body coordinates) is "
+                f"{best:.3g} m from the outline of body '{body.name}'; allowed one dx, {tol:g} m")
+    return None
+
+
+def output_problem(case) -> str | None:
+    """A sample or frame count no run can write."""
+    end, pi, fi = case.time.end_time_s, case.output.probe_interval_s, case.output.field_interval_s
+    if end / pi > 1e7:
+        return (f"output.probe_interval_s = {pi:g} s gives {end / pi:.3g} samples over time.end_time_s = {end:g} s; "
+                f"allowed at most 1e7 (use >= {end / 1e7:.3g} s)")
+    if fi is not None and end / fi > 1e5:
+        return (f"output.field_interval_s = {fi:g} s gives {end / fi:.3g} field frames; allowed at most 1e5 "
+                f"(use >= {end / 1e5:.3g} s)")
+    return None
