@@ -260,6 +260,36 @@ def theory(case: Path = typer.Argument(..., help="case file (YAML)"),
 
 
 @app.command()
+def stability(out_dir: Path = typer.Option(Path("runs") / "stability", "--out", help="folder for the runs and tables"),
+              only: Optional[List[str]] = typer.Option(None, "--only", help="run just these scenarios (repeatable)")) -> None:
+    """Run the built-in matrix of stiff and extreme scenarios; write stability.csv and stability.md."""
+    from .analysis import stability as st
+
+    matrix = st.scenarios()
+    names = [s.name for s in matrix]
+    for name in only or []:
+        if name not in names:
+            err.print("[red]error:[/red] " + escape(f"--only {name}: no such scenario; they are {names}"), highlight=False)
+            raise typer.Exit(2)
+    rows = []
+    for sc in matrix:
+        if only and sc.name not in only:
+            continue
+        err.print(escape(f"{sc.name}: {sc.change} ..."), highlight=False)
+        row = st.run_scenario(sc, REPO_CASES, out_dir)
+        rows.append(row)
+        err.print(escape(f"  -> {row['outcome']} ({row['wall_time_s']:.1f} s)"), highlight=False)
+    csv_path, md_path = st.write_tables(rows, out_dir)
+    sys.stdout.write(md_path.read_text())
+    err.print(escape(f"wrote {csv_path} and {md_path.name}"), highlight=False)
+    problems = st.failures(rows)
+    for p in problems:
+        err.print(f"[red]failure:[/red] {escape(p)}", highlight=False)
+    if problems:
+        raise typer.Exit(1)
+
+
+@app.command()
 def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of case files")) -> None:
     """List the shipped cases, one line each."""
     files = sorted(directory.glob("*.yaml"))

@@ -140,16 +140,28 @@ class DeflectionValue:
 
 @dataclass
 class SolidPressureValue:
-    """Dummy pressure of an elastic solid at a surface point, linear along a boundary segment [Pa]."""
+    """Pressure on an elastic solid's surface point: the Shepard fluid pressure where the fluid's
+    wall is, half a node spacing outside the deformed boundary segment (the same measure as a rigid
+    body's surface probe; the dummy pressure of the nodes reads 20-25 % low at a keel, see
+    docs/NUMERICS-notes.md) [Pa]."""
 
     columns: list[str]
     elastic: object
-    nodes: np.ndarray
+    nodes: np.ndarray        # the segment's two nodes, the solid on their left
     weights: np.ndarray
 
+    def __post_init__(self) -> None:
+        self._offset = 0.5 * self.elastic.body.node_spacing
+        self._x, self._y, self._out = np.empty(1), np.empty(1), np.empty(1)
+
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        p = solver.state.p[self.elastic.start + self.nodes]
-        return [float(self.weights @ p)]
+        xy = self.elastic.body.solver.positions()[self.nodes]
+        e = xy[1] - xy[0]
+        outward = np.array([e[1], -e[0]]) / np.hypot(*e)
+        point = self.weights @ xy + self._offset * outward
+        self._x[0], self._y[0] = point
+        solver.probe_pressure(self._x, self._y, self._out)
+        return [float(self._out[0])]
 
 
 @dataclass
@@ -159,7 +171,7 @@ class SolidEnergyValue:
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = self.body.solver
-        return [s.kinetic_energy, s.strain_energy, s.external_work]
+        return [s.kinetic_energy, s.strain_energy, s.external_work, s.support_work]
 
 
 def build_probes(scene: Scene) -> list:

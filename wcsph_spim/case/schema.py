@@ -205,14 +205,16 @@ class SolidPressureProbe(ProbeBase):
 
 
 class SolidEnergyProbe(ProbeBase):
-    """Kinetic and strain energy of a solid, and the work done on it by external forces [J/m]."""
+    """Kinetic and strain energy of a solid, the work of the applied loads and of the support
+    reactions [J/m]: kinetic + strain = initial kinetic + external work + support work."""
 
     kind: Literal["solid_energy"]
     solid: str = Field(description="name of the solid")
 
     @property
     def columns(self) -> list[str]:
-        return [f"{self.name}_kinetic_J_per_m", f"{self.name}_strain_J_per_m", f"{self.name}_external_work_J_per_m"]
+        return [f"{self.name}_kinetic_J_per_m", f"{self.name}_strain_J_per_m", f"{self.name}_external_work_J_per_m",
+                f"{self.name}_support_work_J_per_m"]
 
 
 class BodyMotionProbe(ProbeBase):

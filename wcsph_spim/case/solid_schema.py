@@ -49,7 +49,7 @@ Mesh = Annotated[Union[PlateMesh, WedgePlatesMesh, FileMesh], Field(discriminato
 
 class SolidMaterial(Strict):
     density_kg_per_m3: float = Field(description="solid density [kg/m^3]", gt=0.0, le=30000.0)
-    youngs_modulus_Pa: float = Field(description="Young's modulus E [Pa]", gt=0.0, le=1e13)
+    youngs_modulus_Pa: float = Field(description="Young's modulus E [Pa] (up to 1e15: near-rigid limits)", gt=0.0, le=1e15)
     poisson_ratio: float = Field(description="Poisson's ratio nu [-]", ge=0.0, lt=0.5)
     model: Literal["plane_strain", "plane_stress"] = Field("plane_strain", description="2D model")
 

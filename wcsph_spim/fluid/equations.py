@@ -153,7 +153,7 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
 def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h,
                            x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out):
     """Probe pressure: sum_f p_f W / sum_f W over the fluid around each point (NUMERICS.md 4);
-    NaN where no fluid particle is within the kernel support."""
+    0 (dry: gauge pressure) where no fluid particle is within the kernel support."""
     r2max = 4.0 * h * h
     for i in prange(px.size):
         cx = int(np.floor((px[i] - x0) * inv_cell))
@@ -173,7 +173,7 @@ def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h,
                     wk = wendland_w(np.sqrt(r2), h)
                     sw += wk
                     sp += p[f] * wk
-        out[i] = sp / sw if sw > 0.0 else np.nan
+        out[i] = sp / sw if sw > 0.0 else 0.0   # no water within reach: dry, gauge pressure 0
 
 
 @njit(cache=True, parallel=True)

@@ -62,7 +62,8 @@ class ElasticSolid:
                                              self.domains.areas, self.lam, self.mu, self.f_int)
         self.critical_dt = self._critical_dt()
         self.substeps_last = 0
-        self.external_work = 0.0
+        self.external_work = 0.0           # work of the applied (fluid, pressure, point) loads [J/m]
+        self.support_work = 0.0            # work of the support reactions (a moving carrier) [J/m]
         self._started = False
 
     # -- stability -------------------------------------------------------------------------
@@ -114,6 +115,8 @@ class ElasticSolid:
         du = self._du
         np.multiply(self.v, h, out=du)
         self.external_work += float(np.vdot(f_ext, du))
+        fixed = self.fixed_nodes                # the supports' reaction f_int - f_ext does work too
+        self.support_work += float(np.vdot(self.f_int[fixed] - f_ext[fixed], du[fixed]))
         self.u += du
         self.t += h
         self._forces()
