@@ -124,6 +124,14 @@ def energy_balance_error(history: dict) -> float | None:
     return float(abs(residual[-1]) / scale) if scale > 0 else None
 
 
+def _short(warning: str, case) -> str:
+    if warning.startswith("fluid.sound_speed_m_per_s"):
+        return f"c0 = {case.fluid.sound_speed_m_per_s / case.expected_max_speed():.2g} x the largest expected speed"
+    if warning.startswith("time.fixed_dt_s"):
+        return "fixed dt above h/(c0 + v)"
+    return warning.split(":")[0]
+
+
 def _window_mean(history: dict, column: str, start: float, end: float) -> float:
     t = history["time_s"]
     keep = (t >= start) & (t <= end)
@@ -149,7 +157,7 @@ def run_scenario(sc: Scenario, cases_dir: Path, out_dir: Path) -> dict:
     solid = (s.get("solids") or [{}])[0]
     outcome = "stable" if s["status"] == "completed" else f"caught: {s['cause']} at step {s['steps']}"
     if loaded.warnings:
-        outcome += " (warned: " + "; ".join(w.split(":")[0] for w in loaded.warnings) + ")"
+        outcome += " (warned: " + "; ".join(_short(w, loaded.case) for w in loaded.warnings) + ")"
     if s["status"] == "completed" and not all(np.all(np.isfinite(v)) for v in history.values()):
         outcome = "UNCAUGHT: non-finite probe values in a completed run"
     row.update({"outcome": outcome, "message": s.get("message"), "simulated_time_s": s["simulated_time_s"],

@@ -14,7 +14,7 @@ results do not depend on the number of threads. One rate evaluation is three pas
 import numpy as np
 from numba import njit, prange
 
-from .kernel import wendland_dwdr, wendland_w
+from .kernel import NORM_2D, wendland_dwdr, wendland_w
 
 
 @njit(cache=True, parallel=True)
@@ -67,7 +67,7 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
         rho[w] = rho0 + pw / (c0 * c0)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")   # no zero-division checks in the pair loop
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
                 hydrostatic_correction, gx, gy,
                 x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index,
@@ -89,7 +89,26 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     eps = 0.01 * h * h
     n_groups = group_accel.shape[1]
     diffusion = delta * h * c0
-    w0 = wendland_w(0.0, h)
+    viscosity = alpha * h * c0
+    hydrostatic = rho0 / (c0 * c0) if hydrostatic_correction else 0.0
+    inv_h = 1.0 / h
+    w_norm = NORM_2D / (h * h)                  # W = w_norm t^4 (2q + 1), t = 1 - q/2
+    grad_norm = -5.0 * NORM_2D / (h * h * h * h)  # grad_a W = grad_norm t^3 r_ab  (dW/dr / r)
+    # once per call, in cell order: what the pair loop reads of a neighbour, one 64-byte row each
+    # (x, y, vx, vy, rho, m, m/rho, p/rho^2), so that the neighbours of a cell range stream from memory
+    n = x.size
+    pack = np.empty((n, 8))
+    for k in prange(n):
+        b = sorted_index[k]
+        pack[k, 0] = x[b]
+        pack[k, 1] = y[b]
+        pack[k, 2] = vx[b]
+        pack[k, 3] = vy[b]
+        pack[k, 4] = rho[b]
+        pack[k, 5] = mass[b]
+        pack[k, 6] = mass[b] / rho[b]
+        pack[k, 7] = p[b] / (rho[b] * rho[b])
+    w0 = w_norm
     for a in prange(n_fluid):
         for g in range(n_groups):
             group_accel[a, g, 0] = 0.0
@@ -98,6 +117,7 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         acc_y = 0.0
         d_rho = 0.0
         rho_a = rho[a]
+        x_a, y_a, vx_a, vy_a = x[a], y[a], vx[a], vy[a]
         k_sum = w0 * mass[a] / rho_a
         p_rho2_a = p[a] / (rho_a * rho_a)
         c = cell_of[a]
@@ -109,32 +129,34 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
                 b = sorted_index[k]
                 if b == a:
                     continue
-                dx = x[a] - x[b]
-                dy = y[a] - y[b]
+                dx = x_a - pack[k, 0]
+                dy = y_a - pack[k, 1]
                 r2 = dx * dx + dy * dy
                 if r2 >= r2max or r2 == 0.0:
                     continue
-                r = np.sqrt(r2)
-                dwdr = wendland_dwdr(r, h)
-                k_sum += mass[b] / rho[b] * wendland_w(r, h)
-                gwx = dwdr * dx / r
-                gwy = dwdr * dy / r
-                dvx = vx[a] - vx[b]
-                dvy = vy[a] - vy[b]
-                rho_b = rho[b]
-                m_b = mass[b]
+                q = np.sqrt(r2) * inv_h                  # Wendland C2 (kernel.py), fused: r < 2h here
+                t = 1.0 - 0.5 * q
+                t3 = t * t * t
+                vol_b = pack[k, 6]
+                k_sum += vol_b * w_norm * t3 * t * (2.0 * q + 1.0)
+                f = grad_norm * t3
+                gwx = f * dx
+                gwy = f * dy
+                dvx = vx_a - pack[k, 2]
+                dvy = vy_a - pack[k, 3]
+                rho_b = pack[k, 4]
+                m_b = pack[k, 5]
+                inv_r2eps = 1.0 / (r2 + eps)
                 # continuity
                 d_rho += m_b * (dvx * gwx + dvy * gwy)
                 if diffusion > 0.0 and b < n_fluid:
-                    diff = rho_a - rho_b
-                    if hydrostatic_correction:
-                        diff -= rho0 * (gx * dx + gy * dy) / (c0 * c0)
-                    d_rho += diffusion * 2.0 * diff * (dx * gwx + dy * gwy) / (r2 + eps) * m_b / rho_b
+                    diff = rho_a - rho_b - hydrostatic * (gx * dx + gy * dy)
+                    d_rho += diffusion * 2.0 * diff * (f * r2) * inv_r2eps * vol_b
                 # momentum
-                coeff = p_rho2_a + p[b] / (rho_b * rho_b)
+                coeff = p_rho2_a + pack[k, 7]
                 v_dot_r = dvx * dx + dvy * dy
                 if v_dot_r < 0.0:
-                    coeff += -alpha * h * c0 * v_dot_r / (0.5 * (rho_a + rho_b) * (r2 + eps))
+                    coeff -= 2.0 * viscosity * v_dot_r * inv_r2eps / (rho_a + rho_b)
                 fx = -m_b * coeff * gwx
                 fy = -m_b * coeff * gwy
                 acc_x += fx
