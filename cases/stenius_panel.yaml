@@ -13,8 +13,8 @@ fluid:
   free_surface_threshold: 0.8
   expected_max_speed_m_per_s: 35.6    # symmetric-Wagner wetting speed (pi/2) V cot(beta)
   blocks:
-    - {x_min_m: 0.0, x_max_m: 1.2, y_min_m: -0.5, y_max_m: 0.0}
-tank: {x_min_m: 0.0, x_max_m: 1.2, y_min_m: -0.5, y_max_m: 0.3}   # [choice] 1.2 m x 0.5 m
+    - {x_min_m: 0.0, x_max_m: 2.4, y_min_m: -0.5, y_max_m: 0.0}
+tank: {x_min_m: 0.0, x_max_m: 2.4, y_min_m: -0.5, y_max_m: 0.3}   # [choice] 2.4 m x 0.5 m: the jet off the upper edge (40-50 m/s) must not reach the right wall within 40 ms
 solids:
   - name: panel
     mesh: {kind: plate, length_m: 0.5, thickness_m: 0.0095, inclination_deg: 10.0, origin_m: [0.4, 0.0]}

@@ -204,6 +204,10 @@ class TimeLoop:
             stats.wall_time_s = wall_before + time.perf_counter() - start
             if self.checkpoint is not None and self.checkpoint_interval_steps:
                 self.checkpoint(self)     # a finished run can be extended: run --resume --end-time LATER
+        except SimulationError as exc:
+            if "t = " not in str(exc):       # raised below the loop (cell list): say when
+                raise SimulationError(exc.cause, f"{exc} at t = {stats.t_s:.6g} s, step {self.step}") from None
+            raise
         finally:
             stats.wall_time_s = wall_before + time.perf_counter() - start
         if self.progress is not None:

@@ -42,6 +42,9 @@ class FluidSolver:
         if outside:
             first = int(np.flatnonzero(self.grid.cell_of < 0)[0])
             kind = "fluid" if first < s.n_fluid else "dummy"
+            if not (np.isfinite(s.x[first]) and np.isfinite(s.y[first])):
+                raise SimulationError("non_finite", f"non-finite position of {kind} particle {first}: "
+                                      f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
             raise SimulationError(
                 "particle_left_domain",
                 f"{outside} particle(s) left the domain; first: {kind} particle {first} at "
