@@ -79,7 +79,7 @@ def main() -> None:
             "fluid_rates": lambda: eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group,
                                                   p.h, p.c0, p.rho0, p.alpha, p.delta, p.hydrostatic_correction,
                                                   p.gx, p.gy, *g.args(), r.ax, r.ay, r.drho, r.group_accel,
-                                                  r.kernel_sum),
+                                                  r.kernel_sum, solver._neighbour_pack),
             "update": lambda: solver.update_from_level_n(1e-9),
             "stable_dt": lambda: solver.stable_dt(cfl),
         }

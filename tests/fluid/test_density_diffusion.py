@@ -27,7 +27,7 @@ def diffusion_rate(x, y, rho, mass, grid, hydrostatic=False, gy=0.0):
     drho = np.zeros(n)
     eq.fluid_rates(n, x, y, zeros, zeros, rho, zeros, mass, np.full(n, -1, np.int32), H, C0, RHO0,
                    0.0, 0.1, hydrostatic, 0.0, gy, *grid.args(), np.zeros(n), np.zeros(n), drho,
-                   np.zeros((n, 1, 2)), np.zeros(n))
+                   np.zeros((n, 1, 2)), np.zeros(n), np.empty((x.size, 8)))
     return drho
 
 

@@ -71,8 +71,8 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
                 hydrostatic_correction, gx, gy,
                 x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index,
-                ax, ay, drho, group_accel, kernel_sum):
-    """Rates of the fluid particles.
+                ax, ay, drho, group_accel, kernel_sum, pack):
+    """Rates of the fluid particles. `pack` (n x 8) is scratch for the neighbours' data in cell order.
 
     Continuity (paper eq. 2) + delta-SPH (Molteni & Colagrossi 2009, with the hydrostatic
     correction of Fourtakas et al. 2019): D_a = delta h c0 sum_b psi_ab . grad_a W_ab V_b with
@@ -97,7 +97,6 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     # once per call, in cell order: what the pair loop reads of a neighbour, one 64-byte row each
     # (x, y, vx, vy, rho, m, m/rho, p/rho^2), so that the neighbours of a cell range stream from memory
     n = x.size
-    pack = np.empty((n, 8))
     for k in prange(n):
         b = sorted_index[k]
         pack[k, 0] = x[b]

@@ -34,6 +34,7 @@ class FluidSolver:
         self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
         self.evaluations = 0
         self._kernel_sum_ready = False
+        self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
 
     # -- one rate evaluation: three gather passes ------------------------------------------
     def evaluate(self) -> None:
@@ -57,7 +58,7 @@ class FluidSolver:
                               s.dummy_ax, s.dummy_ay, *grid)
             eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, p.h, p.c0, p.rho0,
                            p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy, *grid,
-                           r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum)
+                           r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, self._neighbour_pack)
             self._kernel_sum_ready = True
         self.evaluations += 1
 
