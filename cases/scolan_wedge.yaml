@@ -18,9 +18,13 @@ solids:
   - name: wedge
     mesh: {kind: wedge_plates, deadrise_deg: 10.0, plate_length_m: 0.6093, thickness_m: 0.04}
     material: {density_kg_per_m3: 2700.0, youngs_modulus_Pa: 67.5e9, poisson_ratio: 0.34, model: plane_strain}
-    supports:                          # [lit] nodes within one dx of keel and chine move rigidly
-      - {kind: clamped, nodes: keel_band}
-      - {kind: clamped, nodes: chine_band}
+    # clamped at the keel and chine sections, as the semi-analytical reference and our plate check
+    # (clamped_plate_vibration.yaml) are. CASES.md's [lit] "within one dx of those sections" (sets
+    # keel_band, chine_band) shortens the free span by 2 dx: 19.5 -> 30.4 % B error at dx = 0.02,
+    # 14.6 -> 20.9 % at dx = 0.01 (VALIDATION.md, 'Scolan elastic wedge')
+    supports:
+      - {kind: clamped, nodes: keel}
+      - {kind: clamped, nodes: chine}
     carrier_velocity_m_per_s: [0.0, -30.0]
     start_gap_m: 0.0                   # the wedge touches the water at t = 0
 discretisation:

@@ -6,6 +6,8 @@ import pytest
 
 from tests.conftest import CASES
 from wcsph_spim.case.loader import load_case
+from wcsph_spim.coupling import node_dummy_volumes
+from wcsph_spim.solid.mesh import plate, wedge_plates
 from wcsph_spim.io.probes_csv import read_probe_csv
 from wcsph_spim.runner import run_case
 from wcsph_spim.scene import build_scene
@@ -77,6 +79,32 @@ def thin_plate_seals(tmp_path, extra):
     assert y.min() > 0.0          # no fluid particle below the plate's top face
 
 
+def dummy_density(nodes, volume, point, h):
+    """sum_J V_J W(point - x_J): the share of the kernel support a fluid particle there sees as wall."""
+    q = np.linalg.norm(nodes - point, axis=1) / h
+    w = np.where(q < 2.0, (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0), 0.0) * 7.0 / (4.0 * np.pi * h * h)
+    return float(volume @ w)
+
+
+def test_fluid_at_the_keel_sees_one_wall_where_the_wedge_plates_overlap():
+    # the two plates of case 3 cross at the keel; a fluid particle half a spacing below it must see
+    # about the wall a particle sees at mid-span (a little less: the keel is a 160 deg corner)
+    dx, beta = 0.01, np.radians(10.0)
+    m = wedge_plates(10.0, 0.6093, 0.04, dx)
+    volume = node_dummy_volumes(m, dx)
+    hidden = volume == 0.0
+    assert 0 < hidden.sum() <= 10 and np.abs(m.nodes[hidden]).max() < 0.05      # only at the keel
+    assert np.all(volume[~hidden] == dx * dx)
+    keel = np.array([0.0, -0.5 * dx])
+    mid = np.array([0.3, 0.3 * np.tan(beta)]) + 0.5 * dx * np.array([np.sin(beta), -np.cos(beta)])
+    ratio = dummy_density(m.nodes, volume, keel, 1.3 * dx) / dummy_density(m.nodes, volume, mid, 1.3 * dx)
+    assert 0.85 < ratio < 1.0
+    doubled = dummy_density(m.nodes, np.full(len(volume), dx * dx), keel, 1.3 * dx) \
+        / dummy_density(m.nodes, volume, mid, 1.3 * dx)
+    assert doubled > 1.4                     # what the fluid saw before: one and a half walls
+    assert np.all(node_dummy_volumes(plate(1.0, 0.05, 0.0125), 0.0125) == 0.0125 ** 2)   # one part
+
+
 def test_scenes_build_only_what_they_use():
     rigid = build_scene(load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.05"]).case, CASES)
     assert rigid.bodies and not rigid.elastic and not rigid.solids
@@ -101,9 +129,8 @@ def test_coarse_elastic_wedge_runs_stable_and_conserves_momentum(tmp_path):
     assert np.isfinite(keel).all() and 0.0 < keel.mean() < 12e6
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bar not met at dx = 0.02 m: the keel pressure dips to 2.2 MPa at 0.20 ms, then stays at 4.6-6.6 MPa; "
-    "the dip scales with dx (at dx = 0.01 m it is at 0.1 ms and 4.2-6.9 MPa holds after 0.2 ms)"))
 def test_coarse_elastic_wedge_keel_pressure_is_4_to_12_MPa_after_0p2_ms(tmp_path):
+    # 6.1-8.9 MPa, mean 8.0 (rigid Wagner: 8.02). Before the keel overlap was hidden from the fluid
+    # (node_dummy_volumes) it dipped to 2.2 MPa at 0.2 ms and held 4.6-6.6 MPa
     keel = coarse_wedge(tmp_path, 0.02)
     assert keel.min() > 4e6 and keel.max() < 12e6, (keel.min(), keel.max())

@@ -17,10 +17,42 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
 
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
 from .state import ParticleState
+
+
+def node_dummy_volumes(mesh: TriMesh, spacing: float) -> np.ndarray:
+    """Volume of each node's dummy particle [m^2]: its mesh cell s^2, or 0 for a node that lies in or
+    on a triangle of an earlier connected part of the mesh. The two plates of the case-3 wedge cross
+    at the keel; without this the fluid there would see two walls' worth of dummies (twice the
+    repulsion, and a keel pressure read 21 % low next to the rigid shell: VALIDATION.md). A hidden
+    node is still a solid node; it only stops being a wall for the fluid."""
+    volume = np.full(len(mesh.nodes), spacing * spacing)
+    t = mesh.triangles
+    edges = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(len(volume),) * 2)
+    n_parts, part = connected_components(graph, directed=False)
+    tol = 1e-6
+    for earlier in range(n_parts - 1):
+        later = np.flatnonzero(part > earlier)
+        q = mesh.nodes[later]
+        for tri in mesh.nodes[t[part[t[:, 0]] == earlier]]:
+            lo, hi = tri.min(axis=0) - tol * spacing, tri.max(axis=0) + tol * spacing
+            near = np.flatnonzero(np.all((q >= lo) & (q <= hi), axis=1))
+            if near.size == 0:
+                continue
+            e1, e2, d = tri[1] - tri[0], tri[2] - tri[0], q[near] - tri[0]
+            det = e1[0] * e2[1] - e1[1] * e2[0]
+            l1 = (d[:, 0] * e2[1] - d[:, 1] * e2[0]) / det
+            l2 = (e1[0] * d[:, 1] - e1[1] * d[:, 0]) / det
+            inside = (l1 >= -tol) & (l2 >= -tol) & (l1 + l2 <= 1.0 + tol)
+            volume[later[near[inside]]] = 0.0
+    return volume
 
 
 def boundary_segments(mesh: TriMesh) -> np.ndarray:

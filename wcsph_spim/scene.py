@@ -21,7 +21,7 @@ from .case.schema import Case
 from .solid.body import SolidBody
 from .solid.mesh import MeshError
 from .state import ParticleState
-from .coupling import ElasticBody
+from .coupling import ElasticBody, node_dummy_volumes
 
 
 @dataclass(frozen=True)
@@ -212,8 +212,10 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
     for body in bodies:
         body.place(initial)
     for body in elastic:
-        # a node stands for the area of its mesh cell, s^2
-        initial.mass[body.start:body.stop] = rho0 * body.body.node_spacing ** 2   # ghosts alike
+        # a node stands for the area of its mesh cell, s^2 (none where parts overlap); ghosts s^2
+        initial.mass[body.start:body.stop] = rho0 * body.body.node_spacing ** 2
+        volume = node_dummy_volumes(body.body.mesh, body.body.node_spacing)
+        initial.mass[body.start:body.start + volume.size] = rho0 * volume
         body.place(initial)
 
     t = case.tank

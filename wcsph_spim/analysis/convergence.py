@@ -180,29 +180,44 @@ def write_tables(out_dir: Path, header: list[str], rows: list[list], notes: list
 
 
 def plot_error_vs_runtime(out_dir: Path, header: list[str], rows: list[list]) -> Path:
+    """Error (log) against wall time (log): a colour per probe, a marker and line style per
+    reference, each run named once at the top at its wall time."""
+    import textwrap
+
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.transforms import blended_transform_factory
 
     fig, ax = plt.subplots(figsize=(9, 6), dpi=100)
     wall = np.array([r[header.index("wall_time_s")] for r in rows], float)
-    for j, name in enumerate(header):
-        if not name.endswith("[relative L2]"):
-            continue
+    columns = [(j, name) for j, name in enumerate(header) if name.endswith("[relative L2]")]
+    probes = list(dict.fromkeys(name.split(" vs ")[0] for _, name in columns))
+    refs = list(dict.fromkeys(name.split(" vs ", 1)[-1].replace(" [relative L2]", "") for _, name in columns))
+    colours = plt.get_cmap("tab10").colors
+    styles = [("o", "-"), ("s", "--"), ("^", ":"), ("D", "-."), ("v", (0, (5, 1))), ("P", (0, (1, 1)))]
+    for j, name in columns:
         err = np.array([np.nan if r[j] is None else r[j] for r in rows], float)
         ok = np.isfinite(err) & (err > 0)
         if not ok.any():
             continue
         order = np.argsort(wall[ok])
-        line, = ax.loglog(wall[ok][order], err[ok][order], "o-", label=name.replace(" [relative L2]", ""))
-        for r, w_, e_ in zip(np.array(rows, dtype=object)[ok], wall[ok], err[ok]):
-            ax.annotate(f"dx={r[0]:g}, {r[1]}", (w_, e_), fontsize=7, textcoords="offset points", xytext=(4, 4))
+        probe, ref = name.split(" vs ")[0], name.split(" vs ", 1)[-1].replace(" [relative L2]", "")
+        marker, style = styles[refs.index(ref) % len(styles)]
+        label = textwrap.shorten(f"{probe} vs {ref}", 70, placeholder=" ...")
+        ax.loglog(wall[ok][order], err[ok][order], marker=marker, linestyle=style,
+                  color=colours[probes.index(probe) % len(colours)], label=label)
+    top = blended_transform_factory(ax.transData, ax.transAxes)
+    for r, w_ in zip(rows, wall):
+        if np.isfinite(w_) and w_ > 0:
+            ax.axvline(w_, color="0.85", linewidth=0.8, zorder=0)
+            ax.text(w_, 1.01, f"dx={r[0]:g}\n{r[1]}", transform=top, fontsize=7, ha="center", va="bottom")
     ax.set_xlabel("wall time [s]")
     ax.set_ylabel("relative L2 error [-]")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)
+    fig.subplots_adjust(left=0.09, right=0.97, top=0.9, bottom=0.3)
     path = out_dir / "error_vs_runtime.png"
     fig.savefig(path)
     plt.close(fig)
