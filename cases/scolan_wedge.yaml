@@ -20,8 +20,8 @@ solids:
     material: {density_kg_per_m3: 2700.0, youngs_modulus_Pa: 67.5e9, poisson_ratio: 0.34, model: plane_strain}
     # clamped at the keel and chine sections, as the semi-analytical reference and our plate check
     # (clamped_plate_vibration.yaml) are. CASES.md's [lit] "within one dx of those sections" (sets
-    # keel_band, chine_band) shortens the free span by 2 dx: 19.5 -> 30.4 % B error at dx = 0.02,
-    # 14.6 -> 20.9 % at dx = 0.01 (VALIDATION.md, 'Scolan elastic wedge')
+    # keel_band, chine_band) shortens the free span by 2 dx: B error 30.4 % with the bands against
+    # 19.5 % with the sections at dx = 0.02, 20.9 % against 14.6 % at dx = 0.01 (VALIDATION.md)
     supports:
       - {kind: clamped, nodes: keel}
       - {kind: clamped, nodes: chine}

@@ -7,6 +7,7 @@ import pytest
 from tests.conftest import CASES
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.coupling import node_dummy_volumes
+from wcsph_spim.fluid.kernel import wendland_w
 from wcsph_spim.solid.mesh import plate, wedge_plates
 from wcsph_spim.io.probes_csv import read_probe_csv
 from wcsph_spim.runner import run_case
@@ -81,8 +82,7 @@ def thin_plate_seals(tmp_path, extra):
 
 def dummy_density(nodes, volume, point, h):
     """sum_J V_J W(point - x_J): the share of the kernel support a fluid particle there sees as wall."""
-    q = np.linalg.norm(nodes - point, axis=1) / h
-    w = np.where(q < 2.0, (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0), 0.0) * 7.0 / (4.0 * np.pi * h * h)
+    w = np.array([wendland_w(r, h) for r in np.linalg.norm(nodes - point, axis=1)])
     return float(volume @ w)
 
 

@@ -20,7 +20,6 @@ from numba import njit
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
 from .state import ParticleState
@@ -29,8 +28,8 @@ from .state import ParticleState
 def node_dummy_volumes(mesh: TriMesh, spacing: float) -> np.ndarray:
     """Volume of each node's dummy particle [m^2]: its mesh cell s^2, or 0 for a node that lies in or
     on a triangle of an earlier connected part of the mesh. The two plates of the case-3 wedge cross
-    at the keel; without this the fluid there would see two walls' worth of dummies (twice the
-    repulsion, and a keel pressure read 21 % low next to the rigid shell: VALIDATION.md). A hidden
+    at the keel; without this a fluid particle under the keel sees 1.5 walls' worth of dummies
+    (extra repulsion, and a keel pressure read 21 % low next to the rigid shell: VALIDATION.md). A hidden
     node is still a solid node; it only stops being a wall for the fluid."""
     volume = np.full(len(mesh.nodes), spacing * spacing)
     t = mesh.triangles

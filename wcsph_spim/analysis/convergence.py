@@ -192,18 +192,19 @@ def plot_error_vs_runtime(out_dir: Path, header: list[str], rows: list[list]) ->
 
     fig, ax = plt.subplots(figsize=(9, 6), dpi=100)
     wall = np.array([r[header.index("wall_time_s")] for r in rows], float)
-    columns = [(j, name) for j, name in enumerate(header) if name.endswith("[relative L2]")]
-    probes = list(dict.fromkeys(name.split(" vs ")[0] for _, name in columns))
-    refs = list(dict.fromkeys(name.split(" vs ", 1)[-1].replace(" [relative L2]", "") for _, name in columns))
+    # "<probe column> vs <reference label> [relative L2]" -> (column index, probe, reference)
+    columns = [(j, *name.removesuffix(" [relative L2]").split(" vs ", 1)) for j, name in enumerate(header)
+               if name.endswith("[relative L2]")]
+    probes = list(dict.fromkeys(probe for _, probe, _ in columns))
+    refs = list(dict.fromkeys(ref for _, _, ref in columns))
     colours = plt.get_cmap("tab10").colors
     styles = [("o", "-"), ("s", "--"), ("^", ":"), ("D", "-."), ("v", (0, (5, 1))), ("P", (0, (1, 1)))]
-    for j, name in columns:
+    for j, probe, ref in columns:
         err = np.array([np.nan if r[j] is None else r[j] for r in rows], float)
         ok = np.isfinite(err) & (err > 0)
         if not ok.any():
             continue
         order = np.argsort(wall[ok])
-        probe, ref = name.split(" vs ")[0], name.split(" vs ", 1)[-1].replace(" [relative L2]", "")
         marker, style = styles[refs.index(ref) % len(styles)]
         label = textwrap.shorten(f"{probe} vs {ref}", 70, placeholder=" ...")
         ax.loglog(wall[ok][order], err[ok][order], marker=marker, linestyle=style,
