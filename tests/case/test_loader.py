@@ -56,6 +56,14 @@ def test_low_sound_speed_warns(cases_dir):
     assert any("10 x the expected largest speed" in w for w in loaded.warnings)
 
 
+def test_solid_nodes_coarser_than_the_fluid_lattice_warn(cases_dir):
+    # case 3 fixes its nodes at 5 mm: a finer fluid would see a wall coarser than itself
+    fine = load_case(cases_dir / "scolan_wedge.yaml", ["discretisation.dx_m=0.0025"])
+    assert any("solids.0.mesh.node_spacing_m = 0.005 m is coarser than discretisation.dx_m = 0.0025"
+               in w for w in fine.warnings)
+    assert not any("node_spacing_m" in w for w in load_case(cases_dir / "scolan_wedge.yaml").warnings)
+
+
 def test_override_sets_nested_and_list_fields(cases_dir):
     loaded = load_case(cases_dir / "hydrostatic_tank.yaml",
                        ["discretisation.dx_m=0.05", "probes.0.x_m=0.25", "time.fixed_dt_s=1e-4",

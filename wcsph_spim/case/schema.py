@@ -191,8 +191,9 @@ class DeflectionProbe(ProbeBase):
 
 
 class SolidPressureProbe(ProbeBase):
-    """Dummy (wall) pressure at a point of an elastic solid's surface, interpolated along the
-    nearest boundary segment of the reference mesh; it moves with the deformed surface [Pa]."""
+    """Fluid pressure at a point of an elastic solid's surface [Pa]: the Shepard average of the water
+    within reach of the fluid's wall, half a node spacing outside the nearest boundary segment of the
+    deformed mesh (docs/NUMERICS-notes.md item 18)."""
 
     kind: Literal["solid_pressure"]
     solid: str = Field(description="name of the solid")
@@ -419,4 +420,10 @@ def case_warnings(case: Case) -> list[str]:
         if case.time.fixed_dt_s > stable:
             out.append(f"time.fixed_dt_s = {case.time.fixed_dt_s:g} s exceeds the acoustic limit "
                        f"h/(c0 + v) = {stable:.3g} s (CFL 1)")
+    dx = case.discretisation.dx_m
+    for i, solid in enumerate(case.solids):
+        s = solid.mesh.node_spacing_m
+        if s is not None and s > dx * (1 + 1e-9):
+            out.append(f"solids.{i}.mesh.node_spacing_m = {s:g} m is coarser than discretisation.dx_m = {dx:g} m: "
+                       "the nodes are the fluid's wall there, and a wall coarser than the water can leak")
     return out
