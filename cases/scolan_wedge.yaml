@@ -16,7 +16,10 @@ fluid:
 tank: {x_min_m: -3.0, x_max_m: 3.0, y_min_m: -2.2, y_max_m: 0.5}   # [lit] 6 m x 2.2 m
 solids:
   - name: wedge
-    mesh: {kind: wedge_plates, deadrise_deg: 10.0, plate_length_m: 0.6093, thickness_m: 0.04}
+    # nodes 5 mm apart at every fluid dx (8 layers through the 40 mm plate): B at 2.2 ms is 8.38 /
+    # 9.18 / 9.34 / 9.37 mm with s = 20 / 10 / 5 / 2.5 mm at fluid dx = 0.02 (VALIDATION.md), so the
+    # solid is converged at 5 mm and the dx sweep varies the fluid alone
+    mesh: {kind: wedge_plates, deadrise_deg: 10.0, plate_length_m: 0.6093, thickness_m: 0.04, node_spacing_m: 0.005}
     material: {density_kg_per_m3: 2700.0, youngs_modulus_Pa: 67.5e9, poisson_ratio: 0.34, model: plane_strain}
     # clamped at the keel and chine sections, as the semi-analytical reference and our plate check
     # (clamped_plate_vibration.yaml) are. CASES.md's [lit] "within one dx of those sections" (sets
