@@ -39,6 +39,10 @@ probes:
   - {kind: deflection, name: B, solid: wedge, x_m: 0.29655, y_m: 0.07260,          # right mid-span, mid-surface
      direction: [-0.173648, 0.984808]}                                              # inward normal
   - {kind: solid_pressure, name: C, solid: wedge, x_m: 0.45, y_m: 0.079348}        # outer surface, x = 0.45 m
+  # the same two points measured as the load the plate's nodes receive over a 2h window, per unit length
+  # (the pressure the structure feels; the water's first row next to the plate reads higher: VALIDATION.md)
+  - {kind: solid_pressure, name: A_load, solid: wedge, x_m: 0.0, y_m: 0.0, measure: load, face: outer_face}
+  - {kind: solid_pressure, name: C_load, solid: wedge, x_m: 0.45, y_m: 0.079348, measure: load, face: outer_face}
 output:
   probe_interval_s: 1.0e-5
   field_interval_s: 2.5e-4
@@ -46,6 +50,8 @@ references:
   - {column: B_deflection_m, file: ../reference/case3_deflection_B_analytical.csv, label: semi-analytical (Scolan-type), window_s: [0.0003, 0.0022]}
   - {column: C_pressure_Pa, file: ../reference/case3_pressure_C_analytical.csv, label: semi-analytical (Scolan-type), value_scale: 1.0e7}
   - {column: A_pressure_Pa, file: ../reference/case3_pressure_A_analytical.csv, label: semi-analytical (Scolan-type), value_scale: 1.0e7, window_s: [0.0002, 0.001]}
+  - {column: C_load_pressure_Pa, file: ../reference/case3_pressure_C_analytical.csv, label: semi-analytical (Scolan-type), value_scale: 1.0e7}
+  - {column: A_load_pressure_Pa, file: ../reference/case3_pressure_A_analytical.csv, label: semi-analytical (Scolan-type), value_scale: 1.0e7, window_s: [0.0002, 0.001]}
   - {column: B_deflection_m, file: ../reference/case3_deflection_B_fourey2010_sphfem.csv, label: Fourey 2010 SPH-FEM}
   - {column: B_deflection_m, file: ../reference/case3_deflection_B_li2015_sphfem.csv, label: Li 2015 SPH-FEM}
   - {column: C_pressure_Pa, file: ../reference/case3_pressure_C_khayyer2018_isphsph.csv, label: Khayyer 2018 ISPH-SPH, value_scale: 1.0e7}

@@ -6,7 +6,10 @@ import pytest
 
 from tests.conftest import CASES
 from wcsph_spim.case.loader import load_case
+from wcsph_spim.case.loader import CaseError
 from wcsph_spim.coupling import node_dummy_volumes
+from wcsph_spim.observers import SolidLoadValue, face_segments
+from wcsph_spim.solid.body import face_forces
 from wcsph_spim.fluid.kernel import wendland_w
 from wcsph_spim.solid.mesh import plate, wedge_plates
 from wcsph_spim.io.probes_csv import read_probe_csv
@@ -41,6 +44,16 @@ def test_water_column_on_elastic_plate_settles_to_timoshenko_deflection(plate_ru
                                           solid.material.youngs_modulus_Pa, solid.material.poisson_ratio)
     settled = h["time_s"] >= 0.4
     assert h["mid_deflection_m"][settled].mean() == pytest.approx(expected, rel=0.05)
+
+
+def test_wall_pressure_and_plate_load_of_the_settled_column_are_its_weight_per_area(plate_run):
+    # both measures of the pressure on the plate: the water at the wall (Shepard) and the load the
+    # plate's nodes receive per unit length (measure: load); in equilibrium both carry the column
+    loaded, result, h = plate_run
+    weight_per_area = result.summary["fluid_mass_kg_per_m"] * G / loaded.case.solids[0].mesh.length_m
+    settled = h["time_s"] >= 0.4
+    assert h["mid_water_pressure_Pa"][settled].mean() == pytest.approx(weight_per_area, rel=0.03)
+    assert h["mid_load_pressure_Pa"][settled].mean() == pytest.approx(weight_per_area, rel=0.03)
 
 
 def test_solid_receives_exactly_the_force_the_fluid_feels(plate_run):
@@ -103,6 +116,28 @@ def test_fluid_at_the_keel_sees_one_wall_where_the_wedge_plates_overlap():
         / dummy_density(m.nodes, volume, mid, 1.3 * dx)
     assert doubled > 1.4                     # what the fluid saw before: one and a half walls
     assert np.all(node_dummy_volumes(plate(1.0, 0.05, 0.0125), 0.0125) == 0.0125 ** 2)   # one part
+
+
+@pytest.mark.parametrize("x_m, window_m", [(0.5, 0.1), (0.03, 0.1), (0.0, 0.05), (1.0, 0.0625)])
+def test_surface_load_probe_reads_a_uniform_pressure_anywhere_on_the_plate(x_m, window_m):
+    # a uniform 1 MPa on the top face, as the follower tractions give it to the nodes, read back by
+    # the load window in the middle, near and at the clamped ends (where the window is clipped)
+    scene = build_scene(load_case(CASES / "hydrostatic_plate.yaml").case, CASES)
+    e = scene.elastic[0]
+    top = face_segments(e, "top_face")
+    e.fluid_load_N_per_m[:] = 0.0
+    face_forces(e.body.solver.positions(), top, 1.0e6, e.fluid_load_N_per_m)
+    segment, nodes, weights, length = e.body.surface_window(x_m, 0.0, window_m, top)
+    probe = SolidLoadValue(columns=["p"], elastic=e, segment=segment, nodes=nodes, weights=weights, length_m=length)
+    assert length == pytest.approx(min(x_m + window_m / 2, 1.0) - max(x_m - window_m / 2, 0.0))
+    assert probe.measure(None)[0] == pytest.approx(1.0e6, rel=1e-9)
+
+
+def test_a_probe_on_a_face_the_mesh_lacks_stops_the_run_before_it_writes(tmp_path):
+    loaded = load_case(CASES / "scolan_wedge.yaml", ["discretisation.dx_m=0.04", "probes.3.face=keel_face"])
+    with pytest.raises(CaseError, match="no face 'keel_face'"):
+        run_case(loaded, tmp_path / "run")
+    assert not (tmp_path / "run").exists()
 
 
 def test_scenes_build_only_what_they_use():

@@ -17,8 +17,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
@@ -33,9 +31,8 @@ def node_dummy_volumes(mesh: TriMesh, spacing: float) -> np.ndarray:
     node is still a solid node; it only stops being a wall for the fluid."""
     volume = np.full(len(mesh.nodes), spacing * spacing)
     t = mesh.triangles
-    edges = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
-    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(len(volume),) * 2)
-    n_parts, part = connected_components(graph, directed=False)
+    part = mesh.parts()
+    n_parts = int(part.max()) + 1
     tol = 1e-6
     for earlier in range(n_parts - 1):
         later = np.flatnonzero(part > earlier)
@@ -137,6 +134,11 @@ class ElasticBody:
     @property
     def name(self) -> str:
         return self.body.name
+
+    @property
+    def fluid_load_N_per_m(self) -> np.ndarray:
+        """(nodes, 2) fluid load on each node captured at the last step (what the solid was given)."""
+        return self._traction
 
     def place(self, state: ParticleState) -> None:
         """Node positions and velocities -> dummy particles. Their acceleration in the Adami term

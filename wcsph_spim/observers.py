@@ -14,6 +14,7 @@ from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, F
                           ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, SolidPressureProbe,
                           TankForceProbe)
 from .fluid.solver import FluidSolver
+from .solid.mesh import MeshError
 from .scene import Scene
 
 
@@ -142,8 +143,7 @@ class DeflectionValue:
 class SolidPressureValue:
     """Pressure on an elastic solid's surface point: the Shepard fluid pressure where the fluid's
     wall is, half a node spacing outside the deformed boundary segment (the same measure as a rigid
-    body's surface probe; the dummy pressure of the nodes reads 20-25 % low at a keel, see
-    docs/NUMERICS-notes.md) [Pa]."""
+    body's surface probe; docs/NUMERICS-notes.md item 18) [Pa]."""
 
     columns: list[str]
     elastic: object
@@ -165,6 +165,27 @@ class SolidPressureValue:
 
 
 @dataclass
+class SolidLoadValue:
+    """Normal fluid load per unit length that an elastic solid's nodes receive over a window along
+    its surface [Pa]: sum(weights * load . inward normal) / window length, with the loads the solid
+    was given at the last step (docs/NUMERICS-notes.md item 22)."""
+
+    columns: list[str]
+    elastic: object
+    segment: np.ndarray      # nearest boundary segment (its deformed normal), the solid on its left
+    nodes: np.ndarray
+    weights: np.ndarray
+    length_m: float
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        a, b = self.elastic.body.solver.positions()[self.segment]
+        e = b - a
+        inward = np.array([-e[1], e[0]]) / np.hypot(*e)
+        load = self.elastic.fluid_load_N_per_m[self.nodes]
+        return [float(self.weights @ (load @ inward)) / self.length_m]
+
+
+@dataclass
 class SolidEnergyValue:
     columns: list[str]
     body: object
@@ -172,6 +193,17 @@ class SolidEnergyValue:
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = self.body.solver
         return [s.kinetic_energy, s.strain_energy, s.external_work, s.support_work]
+
+
+def face_segments(elastic, face: str | None) -> np.ndarray:
+    """The solid's boundary segments (the solid on their left), all of them or those of one face."""
+    if face is None:
+        return elastic.segments
+    faces = elastic.body.mesh.faces
+    if face not in faces:
+        raise MeshError(f"solid '{elastic.name}' probe face: no face '{face}'; the mesh has {sorted(faces)}")
+    wanted = {tuple(sorted(seg)) for seg in faces[face].tolist()}
+    return elastic.segments[[tuple(sorted(seg)) in wanted for seg in elastic.segments.tolist()]]
 
 
 def build_probes(scene: Scene) -> list:
@@ -213,9 +245,15 @@ def build_probes(scene: Scene) -> list:
             direction = np.asarray(p.direction, dtype=np.float64)
             probes.append(DeflectionValue(columns=p.columns, body=body, nodes=nodes, weights=weights,
                                           direction=direction / np.linalg.norm(direction)))
+        elif isinstance(p, SolidPressureProbe) and p.measure == "load":
+            e = elastic[p.solid]
+            width = p.window_m or 2.0 * scene.params.h
+            segment, nodes, weights, length = e.body.surface_window(p.x_m, p.y_m, width, face_segments(e, p.face))
+            probes.append(SolidLoadValue(columns=p.columns, elastic=e, segment=segment, nodes=nodes,
+                                         weights=weights, length_m=length))
         elif isinstance(p, SolidPressureProbe):
             e = elastic[p.solid]
-            nodes, weights = e.body.surface_point(p.x_m, p.y_m, e.segments)
+            nodes, weights = e.body.surface_point(p.x_m, p.y_m, face_segments(e, p.face))
             probes.append(SolidPressureValue(columns=p.columns, elastic=e, nodes=nodes, weights=weights))
         elif isinstance(p, SolidEnergyProbe):
             probes.append(SolidEnergyValue(columns=p.columns, body=solids[p.solid]))

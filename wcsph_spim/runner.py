@@ -170,6 +170,7 @@ def run_case(loaded: LoadedCase, out_dir: Path,
     payload = _resume_payload(loaded, out_dir) if resume else None
     try:
         scene = build_scene(case, loaded.directory)
+        probes = build_probes(scene)          # before anything is written: a bad probe face stops here
     except MeshError as exc:
         raise CaseError(f"{loaded.path}: {exc}") from None
     solver = None
@@ -184,7 +185,7 @@ def run_case(loaded: LoadedCase, out_dir: Path,
         (out_dir / stale).unlink(missing_ok=True)
 
     csv = ProbeCSV(out_dir / "probes.csv", resume=resume)
-    observers = [ProbeRecorder(build_probes(scene), csv, [c for p in case.probes for c in p.columns], offset)]
+    observers = [ProbeRecorder(probes, csv, [c for p in case.probes for c in p.columns], offset)]
     field_writer, solid_writers = None, []
     if case.output.field_interval_s is not None:
         if solver is not None:

@@ -106,6 +106,7 @@ def test_yaml_syntax_error_names_the_line(tmp_path):
     ("zhao_wedge.yaml", ["bodies.0.x_m=5"], ["bodies.0", "outside the tank"]),
     ("scolan_wedge.yaml", ["probes.1.x_m=2.5"], ["probes.1 (B)", "outside solid 'wedge'"]),
     ("scolan_wedge.yaml", ["probes.2.y_m=0.2"], ["probes.2 (C)", "not on the surface"]),
+    ("scolan_wedge.yaml", ["probes.0.window_m=0.02"], ["probes.0", "window_m", "only used with measure: load"]),
     ("zhao_wedge.yaml", ["probes=[{kind: body_pressure, name: P, body: wedge, x_m: 0.0, y_m: -0.1}]",
                          "references=[]"], ["probes.0 (P)", "outline of body 'wedge'"]),
     ("hydrostatic_tank.yaml", ["probes.0.y_m=5"], ["probes.0", "outside the tank"]),

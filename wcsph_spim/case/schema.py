@@ -191,14 +191,29 @@ class DeflectionProbe(ProbeBase):
 
 
 class SolidPressureProbe(ProbeBase):
-    """Fluid pressure at a point of an elastic solid's surface [Pa]: the Shepard average of the water
-    within reach of the fluid's wall, half a node spacing outside the nearest boundary segment of the
-    deformed mesh (docs/NUMERICS-notes.md item 18)."""
+    """Pressure at a point of an elastic solid's surface [Pa]. `measure: fluid`: the Shepard average
+    of the water within reach of the fluid's wall, half a node spacing outside the nearest boundary
+    segment of the deformed mesh (docs/NUMERICS-notes.md item 18). `measure: load`: the normal fluid
+    load the solid's nodes receive over a window along the surface, per unit length: the pressure
+    the structure feels (item 22)."""
 
     kind: Literal["solid_pressure"]
     solid: str = Field(description="name of the solid")
     x_m: float = Field(description="point x on the undeformed surface [m]", ge=-1e3, le=1e3)
     y_m: float = Field(description="point y on the undeformed surface [m]", ge=-1e3, le=1e3)
+    measure: Literal["fluid", "load"] = Field(
+        "fluid", description="fluid: the water's pressure at the wall; load: the nodal fluid load per unit length")
+    window_m: Optional[float] = Field(
+        None, description="with measure: load, the window along the surface [m]; default 2 h", gt=0.0, le=10.0)
+    face: Optional[str] = Field(
+        None, description="look for the nearest boundary segment on this face only (e.g. outer_face: where two "
+        "faces meet at the point, as at a keel); default: the whole boundary")
+
+    @model_validator(mode="after")
+    def _window_only_for_load(self):
+        if self.window_m is not None and self.measure != "load":
+            raise ValueError(f"window_m = {self.window_m} is only used with measure: load (got measure: {self.measure})")
+        return self
 
     @property
     def column(self) -> str:

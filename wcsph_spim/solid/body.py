@@ -104,6 +104,29 @@ class SolidBody:
         k = int(np.argmin(d))
         return segments[k], np.array([1.0 - t[k], t[k]])
 
+    def surface_window(self, x: float, y: float, width: float, segments: np.ndarray):
+        """The nodes whose load a surface window of `width` centred on the point gathers: (nearest
+        boundary segment, nodes, weights, window length [m]). The window runs along that segment's
+        direction over its connected part (one plate), clipped to the part's ends; each node is
+        weighted by the share of its column's tributary length (half-way to the neighbouring columns)
+        that lies inside the window, so that sum(weights * nodal load) / length is a load per unit
+        length. Point in the mesh's own coordinates (before any start-gap shift)."""
+        segment, w = self.surface_point(x, y, segments)
+        a, b = self.mesh.nodes[segment]
+        tangent = (b - a) / np.linalg.norm(b - a)
+        centre = w @ self.mesh.nodes[segment]
+        part = self.mesh.parts()
+        nodes = np.flatnonzero(part == part[segment[0]])
+        xi = (self.mesh.nodes[nodes] - centre) @ tangent
+        columns, column_of = np.unique(np.round(xi / (1e-9 * np.ptp(xi))), return_inverse=True)
+        at = np.array([xi[column_of == k].mean() for k in range(columns.size)])
+        mid = 0.5 * (at[1:] + at[:-1])
+        lo, hi = np.concatenate([[at[0]], mid]), np.concatenate([mid, [at[-1]]])
+        w_lo, w_hi = max(-0.5 * width, at[0]), min(0.5 * width, at[-1])
+        share = np.clip(np.minimum(hi, w_hi) - np.maximum(lo, w_lo), 0.0, None) / (hi - lo)
+        inside = share[column_of] > 0.0
+        return segment, nodes[inside], share[column_of][inside], float(w_hi - w_lo)
+
     def locate(self, x: float, y: float) -> tuple[np.ndarray, np.ndarray]:
         """(three nodes, barycentric weights) of the reference triangle holding the point, given in
         the mesh's own coordinates (before any start-gap shift)."""

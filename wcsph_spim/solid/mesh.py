@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 
 class MeshError(ValueError):
@@ -33,6 +35,14 @@ class TriMesh:
     @property
     def areas(self) -> np.ndarray:
         return triangle_areas(self.nodes, self.triangles)
+
+    def parts(self) -> np.ndarray:
+        """Connected part of each node (0, 1, ...: meshes joined side by side keep their order)."""
+        t = self.triangles
+        edges = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+        n = len(self.nodes)
+        graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+        return connected_components(graph, directed=False)[1]
 
     def smallest_height(self) -> float:
         """Smallest triangle height: twice the area over the longest edge."""
