@@ -175,3 +175,18 @@ def test_theory_command_writes_csv_and_json(tmp_path):
     assert info["options"]["modes"] == 4 and info["stop_reason"].startswith("end time")
     bad = CliRunner().invoke(app, ["theory", str(ROOT / "cases" / "hydrostatic_tank.yaml"), "--out", str(out)])
     assert bad.exit_code == 2 and "no theory" in bad.output
+
+
+def test_espim_wedge_under_the_theory_pressure_deflects_as_the_theory_beam():
+    # the case-3 solid, dry, given the theory's (outer) pressure: B within 5 % of the theory's
+    # Euler-Bernoulli beam (2.6 % relative L2 and -2.4 % at 2.2 ms with 1 us chunks; the continuum's
+    # shear is worth 3-4 %, CASES.md). With 20 mm nodes it reads -12.8 % at 2.2 ms.
+    from wcsph_spim.analysis.hydroelastic.dry_solid import dry_wedge_response
+    loaded = load_case(ROOT / "cases" / "scolan_wedge.yaml")
+    r = dry_wedge_response(loaded.case, loaded.directory, chunk_s=5e-6, points=4)
+    window = (r.theory_t_s >= 0.3e-3) & (r.theory_t_s <= 2.2e-3)
+    ours = np.interp(r.theory_t_s[window], r.t_s, r.deflection_m)
+    theirs = r.theory_deflection_m[window]
+    assert np.sqrt(np.sum((ours - theirs) ** 2) / np.sum(theirs ** 2)) < 0.05
+    assert np.interp(2.2e-3, r.t_s, r.deflection_m) == pytest.approx(
+        np.interp(2.2e-3, r.theory_t_s, r.theory_deflection_m), rel=0.05)

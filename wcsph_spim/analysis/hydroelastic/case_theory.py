@@ -22,7 +22,7 @@ import numpy as np
 from ...case.schema import Case
 from ...io.atomic import write_text_atomic
 from .. import slamming_theory as st
-from .model import default_step_s, solve
+from .model import Solution, default_step_s, solve
 from .modes import Strip, dry_modes
 from .operators import OneSidedPanel, SymmetricWedge
 
@@ -90,7 +90,22 @@ def _elastic_geometry(solid):
     raise NoTheory(f"solid '{solid.name}': a '{mesh.kind}' mesh (the theory knows wedge_plates and plate)")
 
 
-def elastic_theory(case: Case, end_time_s: float | None = None) -> TheoryResult:
+@dataclass
+class ElasticModel:
+    """The hydroelastic solution for a case's elastic solid, with the geometry it was set up on."""
+
+    solution: Solution
+    model_class: type
+    deadrise_deg: float
+    span_m: float
+    origin_m: np.ndarray            # where the arc length s along the plate starts (keel / lower edge)
+    reversed_: bool                 # s runs against the plate's own direction
+    ends: tuple[str, str]
+    modes: object
+
+
+def elastic_model(case: Case, end_time_s: float | None = None) -> ElasticModel:
+    """Solve the case's elastic solid with the hydroelastic Wagner model (case.theory's options)."""
     if case.fluid is None or not case.solids:
         raise NoTheory("no elastic solid in water")
     solid = case.solids[0]
@@ -109,6 +124,14 @@ def elastic_theory(case: Case, end_time_s: float | None = None) -> TheoryResult:
     dt = opt.dt_s
     interval = opt.output_interval_s or 5 * (dt or default_step_s(ops, V))
     sol = solve(ops, V, end_time_s=end, dt_s=dt, output_interval_s=interval, after_wetting=opt.after_wetting)
+    return ElasticModel(sol, cls, beta, span, origin, reversed_, ends, modes)
+
+
+def elastic_theory(case: Case, end_time_s: float | None = None) -> TheoryResult:
+    m = elastic_model(case, end_time_s)
+    sol, cls, beta, span, origin, reversed_, ends, modes = (m.solution, m.model_class, m.deadrise_deg, m.span_m,
+                                                            m.origin_m, m.reversed_, m.ends, m.modes)
+    solid, opt, V = case.solids[0], case.theory, m.solution.speed_m_per_s
     d = sol.derived()
     cols = {"time_s": sol.t_s, "contact_half_width_m": sol.c_m, "contact_speed_m_per_s": d["cdot_m_per_s"],
             f"{solid.name}_force_y_N_per_m": d["force_N_per_m"]}
@@ -147,7 +170,7 @@ def elastic_theory(case: Case, end_time_s: float | None = None) -> TheoryResult:
             "deadrise_deg": beta, "span_m": span, "dry_frequencies_Hz": modes.frequencies_Hz.tolist(),
             "dt_s": sol.dt_s, "stop_time_s": sol.stop_time_s, "stop_reason": sol.stop_reason,
             "full_wetting_time_s": sol.wetting_time_s, "min_wagner_margin": sol.min_margin,
-            "x_end_m": ops.x_end_m, "notes": notes}
+            "x_end_m": sol.ops.x_end_m, "notes": notes}
     return TheoryResult(model=model, columns=cols, info=info)
 
 
