@@ -2,7 +2,7 @@
 theory's deflection at B when it is given the theory's load? (`analysis/hydroelastic/dry_solid.py`)
 
     .venv/bin/python scripts/case3_solid_under_theory_load.py [--set discretisation.dx_m=0.01 ...]
-        [--form outer|composite] [--chunk 1e-6] [--points 8]
+        [--form outer|composite|gw] [--chunk 1e-6] [--points 8]
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", type=Path, default=ROOT / "cases" / "scolan_wedge.yaml")
     ap.add_argument("--set", action="append", default=[], help="case override, as for `wcsph-spim run`")
-    ap.add_argument("--form", choices=("outer", "composite"), default="outer")
+    ap.add_argument("--form", choices=("outer", "composite", "gw"), default="outer")
     ap.add_argument("--chunk", type=float, default=1e-6, help="load update interval [s]")
     ap.add_argument("--points", type=int, default=8, help="Gauss points per segment")
     args = ap.parse_args()

@@ -3,7 +3,8 @@
 The theory's pressure already holds the water's answer to the plate's motion, so a solid given it
 needs no fluid: if our solid then deflects as the theory's beam does, a difference between an SPH
 run and the theory lies in the loads the fluid gives, not in the solid or in how loads reach it.
-The pressure (HYDROELASTIC.md E23, outer form, or the composite E27) is integrated over every
+The pressure (HYDROELASTIC.md E23, the outer form that drives the theory's own beam; the
+generalized-Wagner form E25; or the composite E27) is integrated over every
 segment of the wetted face with Gauss points (x horizontal from the keel, both plates), held over
 chunks at the chunk's middle, and applied as follower loads; the solid sub-cycles at its stable step.
 """
@@ -47,8 +48,8 @@ def oriented(body: SolidBody, face: str) -> np.ndarray:
 
 def dry_wedge_response(case: Case, case_dir: Path | None, end_time_s: float = 2.25e-3, form: str = "outer",
                        chunk_s: float = 1e-6, points: int = 8) -> DryResponse:
-    if form not in ("outer", "composite"):
-        raise ValueError(f"form must be 'outer' or 'composite', got {form!r}")
+    if form not in ("outer", "composite", "gw"):
+        raise ValueError(f"form must be 'outer', 'composite' or 'gw', got {form!r}")
     spec = case.solids[0]
     if spec.mesh.kind != "wedge_plates":
         raise ValueError(f"solid '{spec.name}': a '{spec.mesh.kind}' mesh; this check is for a wedge_plates one")
@@ -77,7 +78,7 @@ def dry_wedge_response(case: Case, case_dir: Path | None, end_time_s: float = 2.
             wet = x < c
             p[wet] = outer_pressure(ops, x[wet], c, dc, u, du)
         elif c > 0.0:
-            p = np.array([ops.pressure(float(xi), c, dc, u, du)["composite"] for xi in x])
+            p = np.array([ops.pressure(float(xi), c, dc, u, du)[form] for xi in x])
         load[:] = 0.0
         face_forces(pos, segments, (p.reshape(len(segments), -1) * gauss_w).sum(axis=1) / 2.0, load)
         body.solver.advance(dt, load)
