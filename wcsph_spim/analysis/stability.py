@@ -44,8 +44,11 @@ def scenarios() -> list[Scenario]:
     out = [_elastic("baseline", "scolan_wedge at dx = 0.02 m, 0.5 ms"),
            _elastic("stiff_E10", "E x 10 (675 GPa)", {"solids.0.material.youngs_modulus_Pa": 10 * E_ALU}),
            _elastic("stiff_E100", "E x 100", {"solids.0.material.youngs_modulus_Pa": 100 * E_ALU}),
-           _elastic("near_rigid_E1000", "E x 1000, against the rigid wedge of the same outline",
-                    {"solids.0.material.youngs_modulus_Pa": 1000 * E_ALU}, compare_rigid=True),
+           # nodes on the fluid lattice, as the rigid shell's dummies are: the comparison then isolates the
+           # coupling; with the case's 5 mm nodes (a 4x finer wall) the impulse reads +7.8 % (VALIDATION.md)
+           _elastic("near_rigid_E1000", "E x 1000, nodes on the fluid lattice, against the rigid wedge of the "
+                    "same outline", {"solids.0.material.youngs_modulus_Pa": 1000 * E_ALU,
+                                     "solids.0.mesh.node_spacing_m": None}, compare_rigid=True),
            _elastic("soft_E_over_100", "E / 100 (675 MPa), large deflection, 2 ms",
                     {"solids.0.material.youngs_modulus_Pa": E_ALU / 100, "time.end_time_s": 2e-3}),
            _elastic("light_rho100", "solid density 100 kg/m^3 (added-mass ratio ~ 70)",
