@@ -69,6 +69,21 @@ def main() -> None:
                 p[wet] = outer_pressure(ops, x[wet], float(c), float(d["cdot_m_per_s"][k]), d["u"][k], d["du"][k])
                 theory[k, j] = (p * gw).sum() / 2.0
 
+    # the other pressure forms of the same solution (E25 GW, E27 composite), scalar per point: every 4th row
+    rows = np.arange(0, sol.t_s.size, 4)
+    g8, gw8 = np.polynomial.legendre.leggauss(8)
+    forms = {"outer": np.zeros((rows.size, mids.size)), "gw": np.zeros((rows.size, mids.size)),
+             "composite": np.zeros((rows.size, mids.size))}
+    for i, k in enumerate(rows):
+        c = float(sol.c_m[k])
+        if c <= 0.0:
+            continue
+        for j in range(mids.size):
+            x = mids[j] + 0.5 * (edges[j + 1] - edges[j]) * g8
+            values = [ops.pressure(float(xi), c, float(d["cdot_m_per_s"][k]), d["u"][k], d["du"][k]) for xi in x]
+            for name, table in forms.items():
+                table[i, j] = sum(w * v[name] for w, v in zip(gw8, values)) / 2.0
+
     ts, tt = h["time_s"], sol.t_s
     print(f"\ndx = {args.dx} m: load per bin integrated over 0-2.2 ms [Pa s]\n")
     print("| x [m] | SPH load | theory | SPH / theory |")
@@ -77,6 +92,17 @@ def main() -> None:
         a = np.trapezoid(sph[ts <= 2.2e-3, j], ts[ts <= 2.2e-3])
         b = np.trapezoid(theory[tt <= 2.2e-3, j], tt[tt <= 2.2e-3])
         print(f"| {edges[j]:.2f}-{edges[j + 1]:.2f} | {a:.0f} | {b:.0f} | {a / b if b > 0 else float('nan'):.2f} |")
+    t4 = sol.t_s[rows] <= 2.2e-3
+    form_impulse = {n: np.array([np.trapezoid(f[t4, j], sol.t_s[rows][t4]) for j in range(mids.size)])
+                    for n, f in forms.items()}
+    sph_impulse = np.array([np.trapezoid(sph[ts <= 2.2e-3, j], ts[ts <= 2.2e-3]) for j in range(mids.size)])
+    print("\nthe theory's forms over 0-2.2 ms per bin, relative to its outer form: "
+          + ", ".join(f"{mids[j]:.3f} m GW {form_impulse['gw'][j] / form_impulse['outer'][j]:.2f} composite "
+                      f"{form_impulse['composite'][j] / form_impulse['outer'][j]:.2f}"
+                      for j in range(mids.size) if form_impulse["outer"][j] > 0.0))
+    width = edges[1:] - edges[:-1]
+    print("vertical impulse over 0-2.2 ms, both plates [N s/m]: SPH " + f"{2.0 * sph_impulse @ width:.0f}, "
+          + ", ".join(f"theory {n} {2.0 * v @ width:.0f}" for n, v in form_impulse.items()))
     print("\nfirst time the load in a bin exceeds 3 MPa [ms] (the loading front), SPH / theory: "
           + ", ".join(f"{mids[j]:.3f} m {_first(ts, sph[:, j]):.2f} / {_first(tt, theory[:, j]):.2f}"
                       for j in range(mids.size)))
