@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from wcsph_spim.analysis.hydroelastic.case_theory import elastic_model
-from wcsph_spim.analysis.hydroelastic.dry_solid import outer_pressure
+from wcsph_spim.analysis.hydroelastic.load_forms import outer_pressure
 from wcsph_spim.case.loader import LoadedCase, load_case
 from wcsph_spim.case.schema import SolidPressureProbe
 from wcsph_spim.io.probes_csv import read_probe_csv

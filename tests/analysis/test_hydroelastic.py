@@ -190,3 +190,26 @@ def test_espim_wedge_under_the_theory_pressure_deflects_as_the_theory_beam():
     assert np.sqrt(np.sum((ours - theirs) ** 2) / np.sum(theirs ** 2)) < 0.05
     assert np.interp(2.2e-3, r.t_s, r.deflection_m) == pytest.approx(
         np.interp(2.2e-3, r.theory_t_s, r.theory_deflection_m), rel=0.05)
+
+
+def test_outer_pressure_integrated_over_the_plate_is_the_modal_force_the_model_uses(case3):
+    # E23 integrated against chi_j by quadrature equals a'' + K a of E17 / E18 (unit modal masses)
+    from wcsph_spim.analysis.hydroelastic.load_forms import WettedQuadrature
+    sol, d = case3
+    quad = WettedQuadrature(sol.ops, sol.speed_m_per_s)
+    K = sol.ops.modes.omega_rad_per_s ** 2
+    for k in np.searchsorted(sol.t_s, [0.5e-3, 1.0e-3, 2.0e-3]):
+        force = quad.outer_force(float(sol.c_m[k]), sol.a[k], d["adot"][k])
+        assert force == pytest.approx(d["addot"][k] + K * sol.a[k], rel=1e-6, abs=1e-6 * np.abs(force).max())
+
+
+def test_gw_loading_lowers_b_and_a_zero_correction_changes_nothing(case3):
+    from wcsph_spim.analysis.hydroelastic.load_forms import gw_load_correction
+    ops, V = case3[0].ops, case3[0].speed_m_per_s
+    plain = solve(ops, V, end_time_s=1.0e-3, dt_s=2e-6)
+    zero = solve(ops, V, end_time_s=1.0e-3, dt_s=2e-6, load_correction=lambda t, c, a, adot: np.zeros_like(a))
+    assert np.array_equal(plain.a, zero.a)
+    gw = solve(ops, V, end_time_s=1.0e-3, dt_s=2e-6, load_correction=gw_load_correction(ops, V, 48))
+    arc = 0.5 * ops.modes.span_m
+    # 2.35 against 2.90 mm at 1 ms with the study's settings (scripts/case3_gw_loaded_theory.py)
+    assert 0.7 < gw.deflection_m(arc)[-1] / plain.deflection_m(arc)[-1] < 0.9

@@ -21,6 +21,7 @@ from ...case.schema import Case
 from ...coupling import boundary_segments
 from ...solid.body import SolidBody, face_forces
 from .case_theory import elastic_model
+from .load_forms import outer_pressure
 
 
 @dataclass
@@ -31,13 +32,6 @@ class DryResponse:
     theory_deflection_m: np.ndarray      # the theory's own beam at the same point
     nodes: int
     node_spacing_m: float
-
-
-def outer_pressure(ops, x: np.ndarray, c: float, dc: float, u: np.ndarray, du: np.ndarray) -> np.ndarray:
-    """E23 at many x (0 <= x < c), as SymmetricWedge.outer_pressure at one."""
-    th = np.arccos(np.clip(x / c, -1.0, 1.0))[:, None]
-    s, co = np.sin(ops.n * th), np.cos(ops.n * th)
-    return -ops.rho * (dc * (s @ (u / ops.n)) + c * (s @ (du / ops.n)) + dc * (co @ u) / np.tan(th[:, 0]))
 
 
 def oriented(body: SolidBody, face: str) -> np.ndarray:

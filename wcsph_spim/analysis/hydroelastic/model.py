@@ -93,8 +93,12 @@ def default_step_s(ops: SymmetricWedge, speed_m_per_s: float) -> float:
 
 
 def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = None, dt_s: float | None = None,
-          output_interval_s: float | None = None, after_wetting: str = "stop", table: Tabulated | None = None) -> Solution:
-    """Integrate from first contact (t = 0, c = 0, a = a' = 0) at constant downward speed V."""
+          output_interval_s: float | None = None, after_wetting: str = "stop", table: Tabulated | None = None,
+          load_correction=None) -> Solution:
+    """Integrate from first contact (t = 0, c = 0, a = a' = 0) at constant downward speed V.
+
+    `load_correction(t, c, a, a')`, if given, is a generalized force subtracted from the outer
+    pressure's in dPi/dt (a study of other pressure forms; none in the published model)."""
     if speed_m_per_s <= 0.0:
         raise ValueError(f"entry speed must be > 0 (downward), got {speed_m_per_s}")
     if after_wetting not in ("stop", "frozen"):
@@ -136,7 +140,10 @@ def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = 
             return np.linalg.solve(frozen_M[0], Pi + V * frozen_B[0]), -K * a, frozen_c[0], 1.0
         c, margin = contact(t, a, guess)
         A, B = tab.added_mass_and_coupling(c)
-        return np.linalg.solve(eye + A, Pi + V * B), -K * a, c, margin   # E17
+        adot = np.linalg.solve(eye + A, Pi + V * B)                        # E17
+        if load_correction is None or c <= 0.0:
+            return adot, -K * a, c, margin
+        return adot, -K * a - load_correction(t, c, a, adot), c, margin
 
     t, a, Pi, c = 0.0, np.zeros(n), np.zeros(n), 0.0
     rows_t, rows_c, rows_a, rows_P, rows_f = [0.0], [0.0], [a.copy()], [Pi.copy()], [False]
