@@ -230,12 +230,14 @@ def theory(case: Path = typer.Argument(..., help="case file (YAML)"),
            beam_theory: Optional[str] = typer.Option(None, "--beam-theory", help="EB (default) or Timoshenko"),
            modes: Optional[int] = typer.Option(None, "--modes", help="number of dry modes [default 10]"),
            pressure_form: Optional[str] = typer.Option(None, "--pressure-form", help="gw (default), composite or outer"),
+           modal_load: Optional[str] = typer.Option(None, "--modal-load",
+                                                    help="outer (default, the published model) or gw (a study)"),
            after_wetting: Optional[str] = typer.Option(None, "--after-wetting",
                                                        help="stop (default) or frozen (E39, indicative)")) -> None:
     """Semi-analytical answer for the case's body: theory.csv (a run's probe columns) and theory.json."""
     sets = list(set_ or [])
     for name, value in (("stiffness", stiffness), ("beam_theory", beam_theory), ("modes", modes),
-                        ("pressure_form", pressure_form), ("after_wetting", after_wetting)):
+                        ("pressure_form", pressure_form), ("modal_load", modal_load), ("after_wetting", after_wetting)):
         if value is not None:
             sets.append(f"theory.{name}={value}")
     loaded = _load(case, sets, None, end_time)

@@ -213,3 +213,12 @@ def test_gw_loading_lowers_b_and_a_zero_correction_changes_nothing(case3):
     arc = 0.5 * ops.modes.span_m
     # 2.35 against 2.90 mm at 1 ms with the study's settings (scripts/case3_gw_loaded_theory.py)
     assert 0.7 < gw.deflection_m(arc)[-1] / plain.deflection_m(arc)[-1] < 0.9
+
+
+def test_case_theory_can_drive_the_modes_with_the_gw_pressure():
+    sets = ["theory.dt_s=2e-6", "theory.output_interval_s=1e-5"]
+    outer = theory_for_case(load_case(ROOT / "cases" / "scolan_wedge.yaml", sets).case, end_time_s=1e-3)
+    gw = theory_for_case(load_case(ROOT / "cases" / "scolan_wedge.yaml", sets + ["theory.modal_load=gw"]).case,
+                         end_time_s=1e-3)
+    assert "GW pressure" in gw.info["label"] and "GW" not in outer.info["label"]
+    assert 0.7 < gw.columns["B_deflection_m"][-1] / outer.columns["B_deflection_m"][-1] < 0.9

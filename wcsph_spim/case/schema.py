@@ -137,6 +137,9 @@ class Theory(Strict):
     pressure_form: Literal["gw", "composite", "outer"] = Field(
         "gw", description="pressure in the probe columns: outer - rho phi_x^2 / 2 (E25), jet-root composite "
         "(E27) or linear outer (E23)")
+    modal_load: Literal["outer", "gw"] = Field(
+        "outer", description="pressure that drives the modes: the linear outer one (E23, the published model) or "
+        "the GW form (E25; a study, symmetric wedge only: load_forms.py)")
     geometry: Literal["exact", "projected"] = Field(
         "exact", description="plate kinematics: exact slope (E7) or the beam laid along x")
     after_wetting: Literal["stop", "frozen"] = Field(

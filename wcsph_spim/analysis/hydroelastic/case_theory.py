@@ -22,6 +22,7 @@ import numpy as np
 from ...case.schema import Case
 from ...io.atomic import write_text_atomic
 from .. import slamming_theory as st
+from .load_forms import gw_load_correction
 from .model import Solution, default_step_s, solve
 from .modes import Strip, dry_modes
 from .operators import OneSidedPanel, SymmetricWedge
@@ -123,7 +124,13 @@ def elastic_model(case: Case, end_time_s: float | None = None) -> ElasticModel:
     end = end_time_s if end_time_s is not None else case.time.end_time_s
     dt = opt.dt_s
     interval = opt.output_interval_s or 5 * (dt or default_step_s(ops, V))
-    sol = solve(ops, V, end_time_s=end, dt_s=dt, output_interval_s=interval, after_wetting=opt.after_wetting)
+    correction = None
+    if opt.modal_load == "gw":
+        if cls is not SymmetricWedge:
+            raise NoTheory(f"solid '{solid.name}': theory.modal_load = gw is for the symmetric wedge only")
+        correction = gw_load_correction(ops, V)
+    sol = solve(ops, V, end_time_s=end, dt_s=dt, output_interval_s=interval, after_wetting=opt.after_wetting,
+                load_correction=correction)
     return ElasticModel(sol, cls, beta, span, origin, reversed_, ends, modes)
 
 
@@ -165,7 +172,8 @@ def elastic_theory(case: Case, end_time_s: float | None = None) -> TheoryResult:
             for form, values in forms.items():
                 cols[f"{probe.name}_pressure_{form}_Pa"] = values
     model = "symmetric elastic wedge" if cls is SymmetricWedge else "one-sided elastic panel"
-    info = {"label": f"hydroelastic Wagner theory ({model}, {opt.stiffness}, {opt.beam_theory}, {opt.modes} modes)",
+    driven = "" if opt.modal_load == "outer" else ", modes driven by the GW pressure"
+    info = {"label": f"hydroelastic Wagner theory ({model}, {opt.stiffness}, {opt.beam_theory}, {opt.modes} modes{driven})",
             "options": opt.model_dump(), "solid": solid.name, "ends": list(ends), "entry_speed_m_per_s": V,
             "deadrise_deg": beta, "span_m": span, "dry_frequencies_Hz": modes.frequencies_Hz.tolist(),
             "dt_s": sol.dt_s, "stop_time_s": sol.stop_time_s, "stop_reason": sol.stop_reason,
