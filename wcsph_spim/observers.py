@@ -199,11 +199,10 @@ def face_segments(elastic, face: str | None) -> np.ndarray:
     """The solid's boundary segments (the solid on their left), all of them or those of one face."""
     if face is None:
         return elastic.segments
-    faces = elastic.body.mesh.faces
-    if face not in faces:
-        raise MeshError(f"solid '{elastic.name}' probe face: no face '{face}'; the mesh has {sorted(faces)}")
-    wanted = {tuple(sorted(seg)) for seg in faces[face].tolist()}
-    return elastic.segments[[tuple(sorted(seg)) in wanted for seg in elastic.segments.tolist()]]
+    try:
+        return elastic.body.mesh.face_segments(elastic.segments, face)
+    except MeshError as exc:
+        raise MeshError(f"solid '{elastic.name}' probe face: {exc}") from None
 
 
 def build_probes(scene: Scene) -> list:

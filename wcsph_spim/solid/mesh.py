@@ -44,6 +44,13 @@ class TriMesh:
         graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
         return connected_components(graph, directed=False)[1]
 
+    def face_segments(self, oriented: np.ndarray, face: str) -> np.ndarray:
+        """The rows of `oriented` (boundary segments, the solid on their left) that make up `face`."""
+        if face not in self.faces:
+            raise MeshError(f"no face '{face}'; the mesh has {sorted(self.faces)}")
+        wanted = {tuple(sorted(seg)) for seg in self.faces[face].tolist()}
+        return oriented[[tuple(sorted(seg)) in wanted for seg in oriented.tolist()]]
+
     def smallest_height(self) -> float:
         """Smallest triangle height: twice the area over the longest edge."""
         p = self.nodes[self.triangles]

@@ -95,14 +95,12 @@ def _elastic_geometry(solid):
 class ElasticModel:
     """The hydroelastic solution for a case's elastic solid, with the geometry it was set up on."""
 
-    solution: Solution
-    model_class: type
+    solution: Solution              # its ops carry the model class and the dry modes
     deadrise_deg: float
     span_m: float
     origin_m: np.ndarray            # where the arc length s along the plate starts (keel / lower edge)
     reversed_: bool                 # s runs against the plate's own direction
     ends: tuple[str, str]
-    modes: object
 
 
 def elastic_model(case: Case, end_time_s: float | None = None) -> ElasticModel:
@@ -131,13 +129,13 @@ def elastic_model(case: Case, end_time_s: float | None = None) -> ElasticModel:
         correction = gw_load_correction(ops, V)
     sol = solve(ops, V, end_time_s=end, dt_s=dt, output_interval_s=interval, after_wetting=opt.after_wetting,
                 load_correction=correction)
-    return ElasticModel(sol, cls, beta, span, origin, reversed_, ends, modes)
+    return ElasticModel(sol, beta, span, origin, reversed_, ends)
 
 
 def elastic_theory(case: Case, end_time_s: float | None = None) -> TheoryResult:
     m = elastic_model(case, end_time_s)
-    sol, cls, beta, span, origin, reversed_, ends, modes = (m.solution, m.model_class, m.deadrise_deg, m.span_m,
-                                                            m.origin_m, m.reversed_, m.ends, m.modes)
+    sol, beta, span, origin, reversed_, ends = m.solution, m.deadrise_deg, m.span_m, m.origin_m, m.reversed_, m.ends
+    cls, modes = type(sol.ops), sol.ops.modes
     solid, opt, V = case.solids[0], case.theory, m.solution.speed_m_per_s
     d = sol.derived()
     cols = {"time_s": sol.t_s, "contact_half_width_m": sol.c_m, "contact_speed_m_per_s": d["cdot_m_per_s"],

@@ -34,12 +34,6 @@ class DryResponse:
     node_spacing_m: float
 
 
-def oriented(body: SolidBody, face: str) -> np.ndarray:
-    """A face's segments with the solid on their left, as face_forces wants them."""
-    lookup = {tuple(sorted(s)): s for s in boundary_segments(body.mesh).tolist()}
-    return np.array([lookup[tuple(sorted(s))] for s in body.mesh.faces[face].tolist()])
-
-
 def dry_wedge_response(case: Case, case_dir: Path | None, end_time_s: float = 2.25e-3, form: str = "outer",
                        chunk_s: float = 1e-6, points: int = 8) -> DryResponse:
     if form not in ("outer", "composite", "gw"):
@@ -55,7 +49,7 @@ def dry_wedge_response(case: Case, case_dir: Path | None, end_time_s: float = 2.
     probe = next(p for p in case.probes if p.kind == "deflection" and p.solid == spec.name)
     b_nodes, b_weights = body.locate(probe.x_m, probe.y_m)
     direction = np.asarray(probe.direction) / np.linalg.norm(probe.direction)
-    segments = oriented(body, "outer_face")
+    segments = body.mesh.face_segments(boundary_segments(body.mesh), "outer_face")
     gauss, gauss_w = np.polynomial.legendre.leggauss(points)
     load = np.zeros_like(body.solver.u)
     t, times, deflection = 0.0, [], []
@@ -83,5 +77,5 @@ def dry_wedge_response(case: Case, case_dir: Path | None, end_time_s: float = 2.
     beta = math.radians(model.deadrise_deg)
     arc = float((np.array([probe.x_m, probe.y_m]) - np.array(spec.mesh.keel_m)) @ [math.cos(beta), math.sin(beta)])
     sign = np.sign(direction @ [-math.sin(beta), math.cos(beta)])
-    theory = sign * sol.deflection_m(min(max(abs(arc), 0.0), model.span_m))
+    theory = sign * sol.deflection_m(min(abs(arc), model.span_m))
     return DryResponse(np.array(times), np.array(deflection), sol.t_s, theory, len(body.mesh.nodes), body.node_spacing)
