@@ -125,3 +125,36 @@ def test_a_plate_riding_a_carrier_translates_rigidly_with_zero_deflection(tmp_pa
         # the whole plate moved 30 mm down with its supports
         assert data["displacement_m"][:, 1] == pytest.approx(-0.03, abs=1e-9)
         assert set(data) == {"displacement_m", "velocity_m_per_s", "von_mises_Pa"}
+
+
+def test_damping_acts_on_the_deformation_not_on_the_carrier_motion(tmp_path):
+    """Mass-proportional damping c m (v - v_carrier): a damped, unloaded plate on a 30 m/s carrier
+    stays undeformed (damping the absolute velocity bent it about 4 mm in 1 ms)."""
+    loaded = load_case(CASES / "clamped_plate_vibration.yaml", [
+        "solids.0.loads=[]", "solids.0.carrier_velocity_m_per_s=[0.0, -30.0]", "solids.0.damping_per_s=1000",
+        "time.end_time_s=0.001", "output.field_interval_s=null", "discretisation.dx_m=0.01"])
+    result = run_case(loaded, tmp_path)
+    h = read_probe_csv(tmp_path / "probes.csv")
+    assert result.completed
+    assert np.abs(h["mid_deflection_m"]).max() < 1e-7
+
+
+def test_a_damped_plate_deforms_the_same_on_a_moving_and_on_a_still_carrier():
+    """Galilean invariance of the damped step: the same initial deformation velocities decay to the
+    same deformation whether the carrier stands still or moves at 30 m/s, and the damping does
+    remove energy (c = 2000 1/s over 1.2 ms: the deformation energy falls to about a seventh)."""
+    runs = []
+    for carrier in (np.zeros(2), np.array([0.0, -30.0])):
+        mesh = plate(0.2, 0.02, 0.005)
+        solid = ElasticSolid(mesh=mesh, material=Material(RHO, E, NU), fixed_nodes=mesh.node_sets["left_end"],
+                             damping_per_s=2000.0, carrier_velocity=carrier)
+        solid.v[solid.free] += np.random.default_rng(2).standard_normal((solid.free.sum(), 2))
+        zero = np.zeros_like(solid.u)
+        start = solid.strain_energy + 0.5 * float(np.sum(solid.mass[:, None] * (solid.v - carrier) ** 2))
+        for _ in range(2000):
+            solid.step(0.9 * solid.critical_dt, zero)
+        end = solid.strain_energy + 0.5 * float(np.sum(solid.mass[:, None] * (solid.v - carrier) ** 2))
+        runs.append((solid.u - carrier * solid.t, end / start))
+    (u_still, decay_still), (u_moving, decay_moving) = runs
+    assert np.abs(u_moving - u_still).max() < 1e-9 * max(np.abs(u_still).max(), 1e-12) + 1e-12
+    assert decay_still < 0.2 and decay_moving == pytest.approx(decay_still, rel=1e-6)

@@ -1,8 +1,9 @@
 """Explicit dynamics of an ES-PIM solid (NUMERICS.md section 2).
 
-Central difference with lumped mass: v^{n+1/2} = v^{n-1/2} + dt (f_ext - f_int - c m v)/m,
+Central difference with lumped mass: v^{n+1/2} = v^{n-1/2} + dt (f_ext - f_int - c m (v - v_c))/m,
 u^{n+1} = u^n + dt v^{n+1/2}. `advance(dt, f_ext)` covers dt in equal substeps no longer than
-`safety x critical_dt`, so the coupling can call it once per fluid step.
+`safety x critical_dt`, so the coupling can call it once per fluid step. The damping acts on the
+velocity relative to the carrier v_c (the supports' rigid motion).
 
 Stable step: NUMERICS.md bounds it by 0.9 l_min / c_d. We compute instead the critical step of the
 linearised mesh itself, 2 / omega_max with omega_max^2 the largest eigenvalue of M^-1 K on the free
@@ -100,15 +101,20 @@ class ElasticSolid:
         a = self._a
         np.subtract(f_ext, self.f_int, out=a)
         a /= self._mass_column
+        # mass-proportional damping c m (v - v_carrier): it damps the deformation, not the rigid
+        # motion the supports impose (damping the absolute velocity bends a plate on a moving carrier)
         c = self.damping_per_s
         if not self._started:               # v^{1/2} = v^0 + h/2 a^0, damping taken at v^0
-            a -= c * self.v
+            if c > 0.0:
+                a -= c * (self.v - self.carrier_velocity)
             self.v += 0.5 * h * a
             self._started = True
-        elif c > 0.0:                       # c m v at mid-step: semi-implicit, unconditionally stable
+        elif c > 0.0:                       # at mid-step: semi-implicit, unconditionally stable
+            self.v -= self.carrier_velocity
             self.v *= 1.0 - 0.5 * h * c
             self.v += h * a
             self.v /= 1.0 + 0.5 * h * c
+            self.v += self.carrier_velocity
         else:
             self.v += h * a
         self.v[~self.free] = self.carrier_velocity
@@ -121,10 +127,9 @@ class ElasticSolid:
         self.t += h
         self._forces()
 
-    def advance(self, dt: float, f_ext: np.ndarray, max_substep: float | None = None) -> int:
+    def advance(self, dt: float, f_ext: np.ndarray) -> int:
         """Advance by dt with the external nodal forces held; returns the number of substeps."""
-        limit = self.stable_dt if max_substep is None else max_substep
-        n = max(1, math.ceil(dt / limit - 1e-9))
+        n = max(1, math.ceil(dt / self.stable_dt - 1e-9))
         h = dt / n
         for _ in range(n):
             self.step(h, f_ext)
