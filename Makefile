@@ -1,5 +1,6 @@
 # Set-up on a fresh machine needs only Python >= 3.10 with venv and pip.
-#   make run    create .venv if missing, install, run a case (CASE=..., ARGS=...)
+#   make run    create .venv if missing, install, run a case (CASE=..., ARGS=...), replacing
+#               its earlier run in runs/<case name>/ (the command itself refuses to without --overwrite)
 #   make test   create .venv if missing, install, run the fast test suite
 #   make validate   the slow validation runs (figures in VALIDATION.md)
 PYTHON ?= python3
@@ -20,7 +21,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/wcsph-spim run $(CASE) $(ARGS)
+	$(BIN)/wcsph-spim run $(CASE) --overwrite $(ARGS)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -16,16 +16,18 @@ from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from .case.loader import CaseError, LoadedCase, load_case, resolved_yaml
+from .case.shipped import locate_case, shipped_case_names, shipped_cases_dir
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Water entry of rigid and elastic bodies: WCSPH fluid coupled with an ES-PIM solid.")
 err = Console(stderr=True)
 
-REPO_CASES = Path(__file__).resolve().parent.parent / "cases"
 
 SetOption = typer.Option(None, "--set", help="override a case field: dotted.path=value (repeatable)")
 DxOption = typer.Option(None, "--dx", help="particle spacing dx [m] (same as --set discretisation.dx_m=...)")
 EndOption = typer.Option(None, "--end-time", help="simulated end time [s] (same as --set time.end_time_s=...)")
+AllowLargeOption = typer.Option(False, "--allow-large", help="go on when the estimated memory exceeds what this "
+                                "machine has available")
 
 
 def _load(case: Path, sets: Optional[List[str]], dx: Optional[float], end_time: Optional[float]) -> LoadedCase:
@@ -35,21 +37,40 @@ def _load(case: Path, sets: Optional[List[str]], dx: Optional[float], end_time: 
     if end_time is not None:
         overrides.append(f"time.end_time_s={end_time!r}")
     try:
-        loaded = load_case(case, overrides)
+        loaded = load_case(locate_case(case), overrides)
     except CaseError as exc:
-        err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
+        hint = "" if case.exists() else f" (shipped cases, usable by name: {', '.join(shipped_case_names())})"
+        err.print(f"[red]error:[/red] {escape(str(exc) + hint)}", highlight=False, soft_wrap=True)
         raise typer.Exit(2)
     for w in loaded.warnings:
         err.print(f"[yellow]warning:[/yellow] {escape(w)}", highlight=False, soft_wrap=True)
     return loaded
 
 
+def _check_size(loaded: LoadedCase, allow_large: bool) -> None:
+    """State the run's size before anything is allocated; refuse (exit 2) what the machine cannot hold."""
+    from .case.size import available_memory_bytes, estimate_size, format_bytes
+
+    size = estimate_size(loaded.case)
+    available = available_memory_bytes()
+    err.print(escape(f"size: {size.describe()}"
+                     + (f" ({format_bytes(available)} available)" if available is not None else "")), highlight=False)
+    if available is not None and size.memory_bytes > available and not allow_large:
+        err.print("[red]error:[/red] " + escape(
+            f"{loaded.path}: discretisation.dx_m = {loaded.case.discretisation.dx_m:g} m: the run needs about "
+            f"{format_bytes(size.memory_bytes)} for {size.particles:,} particles, more than the "
+            f"{format_bytes(available)} this machine has available; use a coarser dx, or --allow-large to insist"),
+            highlight=False, soft_wrap=True)
+        raise typer.Exit(2)
+
+
 @app.command()
 def validate(case: Path = typer.Argument(..., help="case file (YAML)"),
              set_: Optional[List[str]] = SetOption, dx: Optional[float] = DxOption,
-             end_time: Optional[float] = EndOption) -> None:
-    """Print the fully resolved case (defaults filled) or its errors (exit 2)."""
+             end_time: Optional[float] = EndOption, allow_large: bool = AllowLargeOption) -> None:
+    """Print the fully resolved case (defaults filled) and its size, or its errors (exit 2)."""
     loaded = _load(case, set_, dx, end_time)
+    _check_size(loaded, allow_large)
     sys.stdout.write(resolved_yaml(loaded.case))
 
 
@@ -60,6 +81,8 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
         end_time: Optional[float] = EndOption,
         resume: Optional[Path] = typer.Option(None, "--resume", help="continue the run in this directory from its "
                                               "last checkpoint (only --end-time may change)"),
+        overwrite: bool = typer.Option(False, "--overwrite", help="replace an earlier run in the output folder"),
+        allow_large: bool = AllowLargeOption,
         quiet: bool = typer.Option(False, "--quiet", help="no progress bar")) -> None:
     """Run a case and write case.yaml, probes.csv, fields.xdmf/.h5 and summary.json."""
     if resume is not None:
@@ -68,9 +91,17 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
         err.print("[red]error:[/red] give a case file, or --resume RUN_DIR", highlight=False)
         raise typer.Exit(2)
     loaded = _load(case, set_, dx, end_time)
-    from .runner import run_case   # numba kernels load only when a run needs them
+    _check_size(loaded, allow_large)
+    from .runner import earlier_run, run_case   # numba kernels load only when a run needs them
 
     target = out_dir if out_dir is not None else Path("runs") / loaded.case.name
+    if resume is None and earlier_run(target):
+        if not overwrite:
+            err.print("[red]error:[/red] " + escape(
+                f"{target} holds an earlier run ({', '.join(earlier_run(target))}): give --overwrite to replace it, "
+                f"--resume {target} to continue it, or another --out"), highlight=False, soft_wrap=True)
+            raise typer.Exit(2)
+        err.print(escape(f"replacing the earlier run in {target} (--overwrite)"), highlight=False)
     end = loaded.case.time.end_time_s
     show = not quiet and sys.stderr.isatty()
     with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
@@ -83,7 +114,7 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
             bar.update(task, completed=t_s, t_ms=t_s * 1e3, step=step)
 
         try:
-            result = run_case(loaded, target, progress=progress, resume=resume is not None)
+            result = run_case(loaded, target, progress=progress, resume=resume is not None, overwrite=overwrite)
         except CaseError as exc:
             err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
             raise typer.Exit(2)
@@ -95,13 +126,19 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
     for solid in s.get("solids", []):
         parts.append(f"solid {solid['name']}: {solid['nodes']} nodes, <= {solid['max_substeps_per_step']} substeps")
     err.print(escape(f"{s['status']}: " + "; ".join(parts) + f"; output in {target}"), highlight=False)
-    for e in s["errors"]:
-        l2 = e["relative_l2"]
-        err.print(escape(f"  {e['column']} vs {e['reference']}: relative L2 = "
-                         + (f"{l2:.3g}" if l2 is not None else "n/a (no overlap)")), highlight=False)
+    _print_errors(s["errors"])
     if not result.completed:
         err.print(f"[red]stopped:[/red] {escape(str(s['cause']))}: {escape(str(s['message']))}", highlight=False)
         raise typer.Exit(130 if s["status"] == "interrupted" else 3)
+
+
+def _print_errors(errors: list[dict]) -> None:
+    """One line per error measure; where there is none, why (coverage note of analysis.reference)."""
+    for e in errors:
+        l2 = e["relative_l2"]
+        value = f"{l2:.3g}" if l2 is not None and l2 == l2 else "n/a"
+        note = f" ({e['note']})" if e.get("note") else ""
+        err.print(escape(f"  {e['column']} vs {e['reference']}: relative L2 = {value}{note}"), highlight=False)
 
 
 def _resume_source(run_dir: Path, case: Optional[Path], sets, dx, out_dir):
@@ -121,7 +158,8 @@ def _resume_source(run_dir: Path, case: Optional[Path], sets, dx, out_dir):
 
 @app.command()
 def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with probes.csv, case.yaml, summary.json)"),
-         out: Optional[Path] = typer.Option(None, "--out", help="image file [default <first run>/probes.png]"),
+         out: Optional[Path] = typer.Option(None, "--out", help="image file, or a folder to write probes.png into "
+                                            "(an existing folder, or a name without suffix) [default <first run>/probes.png]"),
          column: Optional[List[str]] = typer.Option(None, "--column", help="probe column to plot (repeatable)"),
          svg: bool = typer.Option(False, "--svg", help="write SVG instead of PNG"),
          at: Optional[str] = typer.Option(None, "--at", help="field snapshots at these times, e.g. 1.0ms,2.0ms "
@@ -139,7 +177,13 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
     from .analysis.plots import plot_runs
     from .io.probes_csv import read_probe_csv
 
-    target = out if out is not None else run_dirs[0] / ("probes.svg" if svg else "probes.png")
+    name = "probes.svg" if svg else "probes.png"
+    if out is None:
+        target = run_dirs[0] / name
+    elif out.is_dir() or str(out).endswith(("/", "\\")) or not out.suffix:
+        target = out / name            # a folder (existing, or named as one): write inside it
+    else:
+        target = out
     first = set(read_probe_csv(run_dirs[0] / "probes.csv"))
     for c in column or []:
         if c not in first:
@@ -179,15 +223,17 @@ def _snapshot_options(at: Optional[str], region: Optional[str], size: str):
     if region:
         try:
             window = tuple(float(v) for v in region.split(","))
-            assert len(window) == 4 and window[0] < window[1] and window[2] < window[3]
-        except (ValueError, AssertionError):
+        except ValueError:
+            window = ()
+        if not (len(window) == 4 and window[0] < window[1] and window[2] < window[3]):
             err.print(f"[red]error:[/red] {escape(f'--region {region}: give x_min,x_max,y_min,y_max in m with min < max')}",
                       highlight=False)
             raise typer.Exit(2)
     try:
         w, h = (int(v) for v in size.lower().split("x"))
-        assert 64 <= w <= 8000 and 64 <= h <= 8000
-    except (ValueError, AssertionError):
+    except ValueError:
+        w = h = 0
+    if not (64 <= w <= 8000 and 64 <= h <= 8000):
         err.print(f"[red]error:[/red] {escape(f'--size {size}: give WIDTHxHEIGHT in pixels, 64-8000 each')}",
                   highlight=False)
         raise typer.Exit(2)
@@ -199,7 +245,7 @@ def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
                 dx: List[float] = typer.Option(..., "--dx", help="particle spacing [m] (repeatable)"),
                 cfl: Optional[List[float]] = typer.Option(None, "--cfl", help="adaptive step with this CFL (repeatable)"),
                 dt: Optional[List[float]] = typer.Option(None, "--dt", help="fixed time step [s] (repeatable)"),
-                set_: Optional[List[str]] = SetOption,
+                set_: Optional[List[str]] = SetOption, end_time: Optional[float] = EndOption,
                 jobs: int = typer.Option(1, "--jobs", min=1, help="runs in parallel local processes"),
                 scheduler: Optional[str] = typer.Option(None, "--scheduler", help="address of a Dask distributed "
                                                         "scheduler to send the runs to (extra: wcsph-spim[dask])"),
@@ -208,11 +254,12 @@ def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
     from .analysis import convergence as cv
 
     policies = [f"cfl={c:g}" for c in (cfl or [])] + [f"dt={d:g}" for d in (dt or [])]
+    sets = list(set_ or []) + ([f"time.end_time_s={end_time!r}"] if end_time is not None else [])
     for d in dx:
-        loaded = _load(case, list(set_ or []) + [f"discretisation.dx_m={d!r}"], None, None)   # validate every run first
+        loaded = _load(case, sets + [f"discretisation.dx_m={d!r}"], None, None)   # validate every run first
     target = out_dir if out_dir is not None else Path("runs") / f"{loaded.case.name}_convergence"
     target.mkdir(parents=True, exist_ok=True)
-    runs = cv.plan(case.resolve(), list(dx), list(cfl or []), list(dt or []), list(set_ or []), target)
+    runs = cv.plan(loaded.path.resolve(), list(dx), list(cfl or []), list(dt or []), sets, target)
     err.print(escape(f"{len(runs)} runs ({len(dx)} dx x {max(len(policies), 1)} step policies) in {target}"),
               highlight=False)
     summaries = cv.run_sweep(runs, jobs=jobs, scheduler=scheduler, log=lambda m: err.print(escape(m), highlight=False))
@@ -255,10 +302,7 @@ def theory(case: Path = typer.Argument(..., help="case file (YAML)"),
     csv, js = result.write(target)
     err.print(escape(f"{result.info.get('label', result.model)}: {result.info.get('stop_reason')}; "
                      f"wrote {csv} and {js.name}"), highlight=False)
-    for e in errors:
-        l2 = e["relative_l2"]
-        err.print(escape(f"  {e['column']} vs {e['reference']}: relative L2 = "
-                         + (f"{l2:.3g}" if l2 == l2 else "n/a (no overlap)")), highlight=False)
+    _print_errors(errors)
 
 
 @app.command()
@@ -278,7 +322,7 @@ def stability(out_dir: Path = typer.Option(Path("runs") / "stability", "--out", 
         if only and sc.name not in only:
             continue
         err.print(escape(f"{sc.name}: {sc.change} ..."), highlight=False)
-        row = st.run_scenario(sc, REPO_CASES, out_dir)
+        row = st.run_scenario(sc, shipped_cases_dir(), out_dir)
         rows.append(row)
         err.print(escape(f"  -> {row['outcome']} ({row['wall_time_s']:.1f} s)"), highlight=False)
     csv_path, md_path = st.write_tables(rows, out_dir)
@@ -292,8 +336,10 @@ def stability(out_dir: Path = typer.Option(Path("runs") / "stability", "--out", 
 
 
 @app.command()
-def cases(directory: Path = typer.Option(REPO_CASES, "--dir", help="folder of case files")) -> None:
-    """List the shipped cases, one line each."""
+def cases(directory: Optional[Path] = typer.Option(None, "--dir", help="folder of case files "
+                                                   "[default the cases shipped with the package]")) -> None:
+    """List the shipped cases (or those of --dir), one line each."""
+    directory = directory if directory is not None else shipped_cases_dir()
     files = sorted(directory.glob("*.yaml"))
     if not files:
         err.print(escape(f"no case files in {directory}"), highlight=False)

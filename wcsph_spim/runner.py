@@ -162,11 +162,26 @@ def _stop_on_signals(loop: TimeLoop):
             signal.signal(s, h)
 
 
-def run_case(loaded: LoadedCase, out_dir: Path,
-             progress: Callable[[float, int], None] | None = None, resume: bool = False) -> RunResult:
-    """Run a case into out_dir; `resume` continues from out_dir's checkpoint (same case, any end time)."""
+RUN_FILES = ("summary.json", "probes.csv", "fields.xdmf", "fields.h5", "solid.xdmf", "solid.h5", CHECKPOINT_FILE)
+
+
+def earlier_run(out_dir: Path) -> list[str]:
+    """The outputs of an earlier run in out_dir (empty if none)."""
+    if not out_dir.is_dir():
+        return []
+    return sorted(p.name for p in out_dir.iterdir()
+                  if p.name in RUN_FILES or p.name.startswith("solid_") and p.suffix in (".xdmf", ".h5"))
+
+
+def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int], None] | None = None,
+             resume: bool = False, overwrite: bool = False) -> RunResult:
+    """Run a case into out_dir; `resume` continues from out_dir's checkpoint (same case, any end time).
+    A folder that holds an earlier run is refused (CaseError, nothing written) unless `overwrite`."""
     case = loaded.case
     started = time.time()
+    if not resume and not overwrite and earlier_run(out_dir):
+        raise CaseError(f"{out_dir} holds an earlier run ({', '.join(earlier_run(out_dir))}); it is not replaced "
+                        f"without --overwrite; continue it with --resume {out_dir}, or give another --out")
     payload = _resume_payload(loaded, out_dir) if resume else None
     try:
         scene = build_scene(case, loaded.directory)

@@ -64,7 +64,7 @@ def execute(run: SweepRun, threads: int | None = None) -> dict:
     from ..runner import run_case
 
     loaded = load_case(run.case_file, run.all_overrides)
-    return run_case(loaded, Path(run.folder)).summary
+    return run_case(loaded, Path(run.folder), overwrite=True).summary   # unfinished: is_done said so
 
 
 def _pool_worker(args):

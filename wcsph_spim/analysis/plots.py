@@ -51,6 +51,15 @@ def run_references(run_dir: Path) -> list[dict]:
     return out
 
 
+def time_axis_label(run_dir: Path) -> str:
+    """Water entries count time from first contact (runner.py); other runs from their start."""
+    import yaml
+
+    case = yaml.safe_load((run_dir / "case.yaml").read_text()) or {}
+    entry = bool(case.get("bodies")) or (bool(case.get("solids")) and case.get("fluid") is not None)
+    return "time from first contact [ms]" if entry else "time [ms]"
+
+
 def plot_runs(run_dirs: list[Path], out_path: Path, columns: list[str] | None = None,
               width_px: int = 1400, dpi: int = 100) -> Path:
     import matplotlib
@@ -62,6 +71,7 @@ def plot_runs(run_dirs: list[Path], out_path: Path, columns: list[str] | None = 
     if columns is None:
         columns = [c for c in histories[0][1] if c != "time_s"]
     refs = run_references(run_dirs[0])
+    x_label = time_axis_label(run_dirs[0])
     n = len(columns)
     ncols = 2 if n > 1 else 1
     nrows = int(np.ceil(n / ncols))
@@ -91,7 +101,7 @@ def plot_runs(run_dirs: list[Path], out_path: Path, columns: list[str] | None = 
             if ref["column"] == column:
                 c = ref["curve"]
                 ax.plot(c.t_s * 1e3, c.value * factor, "--", lw=1.0, label=c.label)
-        ax.set_xlabel("time from first contact [ms]")
+        ax.set_xlabel(x_label)
         ax.set_ylabel(f"{column} [{unit}]" if unit else column)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)

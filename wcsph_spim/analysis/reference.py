@@ -73,6 +73,28 @@ def peak(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:
     return float(v[i]), float(t[i])
 
 
+def coverage_note(sim_t: np.ndarray, ref: Curve) -> str | None:
+    """Why an error measure is missing or partial: the run's time range against the reference's."""
+    t0, t1 = float(ref.t_s[0]), float(ref.t_s[-1])
+    if sim_t.size == 0:
+        return "the run has no finite sample of this probe"
+    if sim_t[-1] < t0:
+        return (f"the run ended at t = {sim_t[-1]:.6g} s, before the reference's window "
+                f"({t0:.6g} to {t1:.6g} s): no error measured")
+    if sim_t[0] > t1:
+        return f"the run starts at t = {sim_t[0]:.6g} s, after the reference's window ({t0:.6g} to {t1:.6g} s)"
+    inside = (ref.t_s >= sim_t[0]) & (ref.t_s <= sim_t[-1])
+    if inside.sum() < 2:
+        return (f"the run covers fewer than two of the reference's points ({t0:.6g} to {t1:.6g} s): "
+                f"no error measured")
+    if np.sum(ref.value[inside] ** 2) == 0.0:
+        return "the reference is zero wherever the run overlaps it: no relative error"
+    if sim_t[-1] < t1:
+        return (f"the run ended at t = {sim_t[-1]:.6g} s, inside the reference's window ({t0:.6g} to "
+                f"{t1:.6g} s): errors measured up to there")
+    return None
+
+
 def compare(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> dict:
     """Every error measure of one probe history against one reference curve."""
     keep = np.isfinite(sim_v)
@@ -81,6 +103,9 @@ def compare(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> dict:
     out = {"reference": ref.label, "file": Path(ref.source).name,
            "window_s": [float(ref.t_s[0]), float(ref.t_s[-1])],
            "relative_l2": relative_l2(sim_t, sim_v, ref)}
+    note = coverage_note(sim_t, ref)
+    if note:
+        out["note"] = note
     if inside.sum() >= 1:
         out["mean_reference"] = float(np.trapezoid(ref.value, ref.t_s) / (ref.t_s[-1] - ref.t_s[0])) \
             if ref.t_s[-1] > ref.t_s[0] else float(ref.value.mean())

@@ -152,7 +152,7 @@ def run_scenario(sc: Scenario, cases_dir: Path, out_dir: Path) -> dict:
         return {**row, "outcome": f"refused: {str(exc).splitlines()[-1].strip()}", "wall_time_s": 0.0}
     row["warnings"] = list(loaded.warnings)
     try:
-        s = run_case(loaded, out_dir / sc.name).summary
+        s = run_case(loaded, out_dir / sc.name, overwrite=True).summary   # the matrix owns its folders
     except Exception as exc:     # noqa: BLE001 - the command's job is to report it
         return {**row, "outcome": f"UNCAUGHT: {type(exc).__name__}: {exc}",
                 "wall_time_s": time.perf_counter() - started}
@@ -171,7 +171,7 @@ def run_scenario(sc: Scenario, cases_dir: Path, out_dir: Path) -> dict:
                 "wall_time_s": time.perf_counter() - started})
     if sc.compare_rigid and s["status"] == "completed":
         rigid = run_case(load_case(_rigid_counterpart(cases_dir / sc.case, sc.edits, out_dir / sc.name)),
-                         out_dir / sc.name / "rigid").summary
+                         out_dir / sc.name / "rigid", overwrite=True).summary
         if rigid["status"] == "completed":
             rh = read_probe_csv(out_dir / sc.name / "rigid" / "probes.csv")
             # the vertical impulse of the fluid on the body over the window: momentum-exact on both sides
