@@ -152,8 +152,16 @@ def _resume_source(run_dir: Path, case: Optional[Path], sets, dx, out_dir):
     if sets or dx is not None or (out_dir is not None and out_dir != run_dir):
         err.print("[red]error:[/red] --resume takes the case as it was; only --end-time may change", highlight=False)
         raise typer.Exit(2)
-    meta = read_checkpoint(run_dir)["meta"]
-    return (case or Path(meta["case_file"])), list(meta["overrides"]), run_dir
+    try:
+        meta = read_checkpoint(run_dir)["meta"]
+        return (case or Path(meta["case_file"])), list(meta["overrides"]), run_dir
+    except CaseError as exc:
+        err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(2)
+    except (KeyError, TypeError):
+        err.print(f"[red]error:[/red] {escape(f'{run_dir / FILE}: its meta data lack the case file and overrides')}",
+                  highlight=False)
+        raise typer.Exit(2)
 
 
 @app.command()

@@ -173,32 +173,36 @@ def earlier_run(out_dir: Path) -> list[str]:
                   if p.name in RUN_FILES or p.name.startswith("solid_") and p.suffix in (".xdmf", ".h5"))
 
 
-def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int], None] | None = None,
-             resume: bool = False, overwrite: bool = False) -> RunResult:
-    """Run a case into out_dir; `resume` continues from out_dir's checkpoint (same case, any end time).
-    A folder that holds an earlier run is refused (CaseError, nothing written) unless `overwrite`."""
-    case = loaded.case
-    started = time.time()
-    if not resume and not overwrite and earlier_run(out_dir):
-        raise CaseError(f"{out_dir} holds an earlier run ({', '.join(earlier_run(out_dir))}); it is not replaced "
-                        f"without --overwrite; continue it with --resume {out_dir}, or give another --out")
-    payload = _resume_payload(loaded, out_dir) if resume else None
+@dataclass
+class Outputs:
+    """The writers of a run directory and the observers that feed them."""
+
+    csv: ProbeCSV
+    observers: list
+    field_writer: ParticleFieldWriter | None
+    solid_writers: list           # (SolidFieldWriter, solid body)
+
+    def writers(self) -> list:
+        return ([self.field_writer] if self.field_writer is not None else []) + [w for w, _ in self.solid_writers]
+
+
+def _build(loaded: LoadedCase):
+    """Case -> scene, probes and fluid solver; a bad mesh, set or probe face is a CaseError here,
+    before anything is written."""
     try:
-        scene = build_scene(case, loaded.directory)
-        probes = build_probes(scene)          # before anything is written: a bad probe face stops here
+        scene = build_scene(loaded.case, loaded.directory)
+        probes = build_probes(scene)
     except MeshError as exc:
         raise CaseError(f"{loaded.path}: {exc}") from None
     solver = None
     if scene.params is not None:
         solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes)
+    return scene, probes, solver
+
+
+def _open_outputs(case, scene, probes, solver, out_dir: Path, resume: bool) -> Outputs:
+    """Probe CSV and field writers (kept as they are on resume, to be cut back to the checkpoint)."""
     offset = scene.first_contact_s
-
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
-    for stale in ("summary.json", "theory.csv", "theory.json") + (() if resume else (
-            "fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5", CHECKPOINT_FILE)):
-        (out_dir / stale).unlink(missing_ok=True)
-
     csv = ProbeCSV(out_dir / "probes.csv", resume=resume)
     observers = [ProbeRecorder(probes, csv, [c for p in case.probes for c in p.columns], offset)]
     field_writer, solid_writers = None, []
@@ -213,23 +217,24 @@ def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int],
             solid_writers.append((writer, body))
             observers.append(FieldRecorder(writer, case.output.field_interval_s, offset,
                                            frame=lambda loop, b=body: b.solver))
+    return Outputs(csv, observers, field_writer, solid_writers)
 
+
+def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Path, progress) -> TimeLoop:
+    case = loaded.case
     loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
                     fixed_dt_s=case.time.fixed_dt_s, sample_interval_s=case.output.probe_interval_s,
-                    observers=observers, bodies=scene.bodies, solids=scene.solids, elastic=scene.elastic,
-                    reorder_interval_steps=case.time.reorder_interval_steps,
-                    progress=progress,
+                    observers=outputs.observers, bodies=scene.bodies, solids=scene.solids, elastic=scene.elastic,
+                    reorder_interval_steps=case.time.reorder_interval_steps, progress=progress,
                     track_impulse=any(p.kind == "impulse" for p in case.probes),
                     checkpoint_interval_steps=case.output.checkpoint_interval_steps)
     meta = {"case": _comparable(case), "case_file": str(loaded.path), "overrides": list(loaded.overrides)}
     loop.checkpoint = lambda lp: write_checkpoint(out_dir, lp, {**meta, "t_s": lp.t_s, "step": lp.step})
-    if payload is not None:
-        restore_loop(loop, payload)
-        loop.end_time_s, loop.stop_requested = case.time.end_time_s, False
-        csv.reopen()
-        for writer in [field_writer] + [w for w, _ in solid_writers]:
-            if writer is not None:
-                writer.reopen()
+    return loop
+
+
+def _execute(loop: TimeLoop, outputs: Outputs, offset: float, out_dir: Path, resume: bool):
+    """Run the loop; (status, cause, message). A guard's stop writes the offending state as a last frame."""
     status, cause, message = "completed", None, None
     try:
         with _stop_on_signals(loop):
@@ -239,27 +244,65 @@ def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int],
         message = f"{exc}; checkpoint written: continue with `wcsph-spim run --resume {out_dir}`"
     except SimulationError as exc:
         status, cause, message = "failed", exc.cause, str(exc)
-        if field_writer is not None:
-            field_writer.write_frame(loop.t_s - offset, solver.state)
-        for writer, body in solid_writers:
+        if outputs.field_writer is not None:
+            outputs.field_writer.write_frame(loop.t_s - offset, loop.solver.state)
+        for writer, body in outputs.solid_writers:
             writer.write_frame(loop.t_s - offset, body.solver)
     finally:
-        csv.close()
+        outputs.csv.close()
+    return status, cause, message
 
-    stats = loop.stats
-    theory, theory_errors = theory_beside_run(loaded, out_dir, case.time.end_time_s - offset,
-                                              out_dir / "probes.csv" if csv.rows > 1 else None)
-    summary = {
+
+def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int], None] | None = None,
+             resume: bool = False, overwrite: bool = False) -> RunResult:
+    """Run a case into out_dir; `resume` continues from out_dir's checkpoint (same case, any end time).
+    A folder that holds an earlier run is refused (CaseError, nothing written) unless `overwrite`."""
+    case = loaded.case
+    started = time.time()
+    if not resume and not overwrite and earlier_run(out_dir):
+        raise CaseError(f"{out_dir} holds an earlier run ({', '.join(earlier_run(out_dir))}); it is not replaced "
+                        f"without --overwrite; continue it with --resume {out_dir}, or give another --out")
+    payload = _resume_payload(loaded, out_dir) if resume else None
+    scene, probes, solver = _build(loaded)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        for stale in ("fields.xdmf", "fields.h5", "probes.csv", "solid.xdmf", "solid.h5", CHECKPOINT_FILE):
+            (out_dir / stale).unlink(missing_ok=True)
+    outputs = _open_outputs(case, scene, probes, solver, out_dir, resume)
+    loop = _time_loop(loaded, scene, solver, outputs, out_dir, progress)
+    if payload is not None:
+        restore_loop(loop, payload, out_dir / CHECKPOINT_FILE)     # refuses a checkpoint that does not fit
+        loop.end_time_s, loop.stop_requested = case.time.end_time_s, False
+        outputs.csv.reopen()
+        for writer in outputs.writers():
+            writer.reopen()
+    write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
+    for stale in ("summary.json", "theory.csv", "theory.json"):
+        (out_dir / stale).unlink(missing_ok=True)
+    status, cause, message = _execute(loop, outputs, scene.first_contact_s, out_dir, resume)
+    summary = _summary(loaded, scene, solver, loop, outputs.csv.rows, out_dir, started, payload)
+    summary.update(status=status, cause=cause, message=message)
+    write_text_atomic(out_dir / "summary.json", json.dumps(_finite(summary), indent=2) + "\n")
+    return RunResult(summary=summary, out_dir=out_dir)
+
+
+def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, out_dir: Path, started: float,
+             payload: dict | None) -> dict:
+    case, stats = loaded.case, loop.stats
+    probes_csv = out_dir / "probes.csv" if csv_rows > 1 else None
+    theory, theory_errors = theory_beside_run(loaded, out_dir, case.time.end_time_s - scene.first_contact_s,
+                                              probes_csv)
+    return {
         "case": case.name,
         "case_file": str(loaded.path),
         "case_sha256": loaded.sha256,
         "overrides": list(loaded.overrides),
         "package_version": __version__,
         "python": platform.python_version(),
-        "status": status,
+        "status": None,
         "resumed_from_s": payload["meta"]["t_s"] if payload is not None else None,
-        "cause": cause,
-        "message": message,
+        "cause": None,
+        "message": None,
         "started_unix_s": started,
         "wall_time_s": stats.wall_time_s,
         "simulated_time_s": stats.t_s,
@@ -272,11 +315,9 @@ def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int],
                        + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
            if scene.solids or scene.elastic else {}),
         "warnings": list(loaded.warnings),
-        "errors": (reference_errors(loaded, out_dir / "probes.csv") if csv.rows > 1 else []) + theory_errors,
+        "errors": (reference_errors(loaded, probes_csv) if probes_csv else []) + theory_errors,
         "theory": theory,
     }
-    write_text_atomic(out_dir / "summary.json", json.dumps(_finite(summary), indent=2) + "\n")
-    return RunResult(summary=summary, out_dir=out_dir)
 
 
 def _finite(obj):

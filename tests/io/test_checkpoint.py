@@ -3,7 +3,6 @@ stops; a killed run leaves readable outputs."""
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import os
 import signal
@@ -37,25 +36,15 @@ def assert_same_state(a: dict, b: dict, rtol: float) -> None:
     """Every saved array and number equal (rtol 0: bitwise), wall time aside."""
     assert a.keys() == b.keys()
     for obj in a:
-        for name, va in a[obj].items():
+        assert a[obj].keys() == b[obj].keys(), obj
+        for name, x in a[obj].items():
             if obj == "stats" and name == "wall_time_s":
                 continue
-            vb = b[obj][name]
-            if dataclasses.is_dataclass(va):
-                va, vb = dataclasses.asdict(va), dataclasses.asdict(vb)
-                va.pop("wall_time_s", None)
-                vb.pop("wall_time_s", None)
-            items = va.items() if isinstance(va, dict) else enumerate(va) if isinstance(va, list) else [(None, va)]
-            for key, x in items:
-                y = vb[key] if key is not None else vb
-                if isinstance(x, np.ndarray) and x.dtype.kind == "f":
-                    np.testing.assert_allclose(y, x, rtol=rtol, atol=0, err_msg=f"{obj}.{name}")
-                elif isinstance(x, np.ndarray):
-                    assert np.array_equal(x, y), f"{obj}.{name}"
-                elif isinstance(x, float) and rtol:
-                    assert y == pytest.approx(x, rel=rtol, abs=1e-300), f"{obj}.{name}"
-                else:
-                    assert x == y, f"{obj}.{name}"
+            y = b[obj][name]
+            if np.asarray(x).dtype.kind == "f":
+                np.testing.assert_allclose(y, x, rtol=rtol, atol=0, err_msg=f"{obj}.{name}")
+            else:
+                assert np.array_equal(x, y), f"{obj}.{name}"
 
 
 def split_run(case: Path, overrides: list[str], t_mid: float, t_end: float, root: Path):
@@ -163,3 +152,52 @@ def test_killed_run_leaves_readable_outputs(tmp_path):
             assert np.isfinite(data["pressure_Pa"]).all()
     with h5py.File(run_dir / "fields.h5", "r") as h5:
         assert sum(1 for k in h5 if k.startswith("frame_")) >= reader.num_steps
+
+
+def test_a_run_folder_holds_no_pickle_and_its_checkpoint_is_versioned_hdf5(tmp_path):
+    import h5py
+
+    run_case(load_case(DAM, ["discretisation.dx_m=0.1", "time.end_time_s=0.02"]), tmp_path / "r")
+    assert not list((tmp_path / "r").glob("*.pkl"))
+    with h5py.File(tmp_path / "r" / "checkpoint.h5", "r") as h5:
+        assert h5.attrs["format"] == "wcsph-spim checkpoint" and h5.attrs["version"] == 1
+        assert set(h5["particles"]) == {"x", "y", "vx", "vy", "rho", "p", "mass", "group", "dummy_ax", "dummy_ay"}
+        assert "_neighbour_pack" not in h5["fluid"]          # scratch is not state
+
+
+def _damaged(run_dir: Path, how: str) -> None:
+    import h5py
+
+    path = run_dir / "checkpoint.h5"
+    if how == "truncated":
+        data = path.read_bytes()
+        path.write_bytes(data[: len(data) // 2])
+    elif how == "garbage":
+        path.write_bytes(b"\x80\x04\x95 this is a pickle, not HDF5" * 10)
+    elif how == "foreign":
+        with h5py.File(path, "w") as h5:
+            h5.attrs["format"] = "some other program"
+    elif how == "newer":
+        with h5py.File(path, "a") as h5:
+            h5.attrs["version"] = 99
+    elif how == "misfit":
+        with h5py.File(path, "a") as h5:
+            del h5["particles/x"]
+            h5["particles"].create_dataset("x", data=np.zeros(3))
+
+
+@pytest.mark.parametrize("how,says", [("truncated", "not a readable checkpoint"), ("garbage", "not a readable checkpoint"),
+                                      ("foreign", "not a wcsph-spim checkpoint"), ("newer", "version 99"),
+                                      ("misfit", "particles.x")])
+def test_a_damaged_or_foreign_checkpoint_is_refused_with_exit_2_naming_the_file(how, says, tmp_path):
+    run_dir = tmp_path / "r"
+    ok = runner.invoke(app, ["run", str(DAM), "--dx", "0.1", "--end-time", "0.02", "--out", str(run_dir), "--quiet"])
+    assert ok.exit_code == 0, ok.output
+    before = {p.name: p.read_bytes() for p in run_dir.iterdir() if p.name != "checkpoint.h5"}
+    _damaged(run_dir, how)
+    result = runner.invoke(app, ["run", "--resume", str(run_dir), "--end-time", "0.04"])
+    text = " ".join(result.output.split())
+    assert result.exit_code == 2, result.output
+    assert "checkpoint.h5" in text and says in text and "Traceback" not in text
+    after = {p.name: p.read_bytes() for p in run_dir.iterdir() if p.name != "checkpoint.h5"}
+    assert after == before                                   # nothing rewritten

@@ -1,125 +1,162 @@
-"""Checkpoints of a running case, written atomically, and their restoration.
+"""Checkpoints of a running case: an explicit, versioned HDF5 file, written atomically.
 
-A checkpoint holds every numeric attribute (arrays, numbers, flags, small dataclasses such as a
-body's kinematics, lists and dicts of those) of the objects that carry the run's state: the time
-loop and its statistics, the fluid solver with its particles, rates and cell list, each rigid body
-and its motion, each solid and elastic body, and the observers. Constants are saved too; that is
-simpler than listing what changes, and it makes a resumed run repeat the same arithmetic: the
-probes of a resumed run equal those of a run never stopped (bitwise with one thread).
+`checkpoint.h5` holds, per object of the run, the named fields listed below and nothing else (no
+scratch arrays, nothing derived at the next step, no Python objects): reading one executes nothing,
+whoever sent it. Its root attributes are `format` ("wcsph-spim checkpoint"), `version` and `meta`
+(JSON: the resolved case, the case file and overrides, t and step). A resumed run repeats the
+arithmetic of a run never stopped: its probes are bitwise the same on one thread.
 
-Restoring copies arrays in place where shape and type agree, so that views other objects hold
-(e.g. a mass column) stay views. The resumed scene is rebuilt from the run's resolved case.yaml.
+Reading refuses, with a `CheckpointError` naming the file (the command line exits 2), a file that
+is not HDF5, is truncated, has another format or version, or does not fit the scene being resumed
+(an object or field missing, an array of another shape or type).
 """
 
 from __future__ import annotations
 
-import dataclasses
+import json
 import os
-import pickle
 from pathlib import Path
 
+import h5py
 import numpy as np
 
-FILE = "checkpoint.pkl"
-_SCALARS = (bool, int, float, complex, str, type(None), np.number, np.bool_)
+from ..bodies.motion import Kinematics
+from ..case.loader import CaseError
+
+FILE = "checkpoint.h5"
+FORMAT = "wcsph-spim checkpoint"
+VERSION = 1
+
+# the state that matters, per kind of object; everything else is rebuilt from the case or
+# recomputed by the next step (the level-n copy, the neighbour pack, the cell list)
+LOOP_FIELDS = ("step", "n_samples", "next_sample", "rates_current", "group_impulse")
+STATS_FIELDS = ("steps", "dt_min_s", "dt_max_s", "max_density_deviation", "max_density_deviation_all",
+                "max_penetrations", "min_jacobian", "max_solid_substeps", "wall_time_s", "t_s")
+FLUID_FIELDS = ("evaluations", "_kernel_sum_ready")
+PARTICLE_FIELDS = ("x", "y", "vx", "vy", "rho", "p", "mass", "group", "dummy_ax", "dummy_ay")
+RATE_FIELDS = ("ax", "ay", "drho", "kernel_sum", "free_surface", "group_accel")   # reused when rates_current
+MOTION_FIELDS = ("now",)                       # a body's kinematics; free fall also its level n
+FREE_FALL_FIELDS = ("now", "_n")
+SOLID_FIELDS = ("u", "v", "f_int", "t", "_started", "substeps_last", "external_work", "support_work",
+                "strain_energy")
+ELASTIC_FIELDS = ("impulse_from_fluid", "impulse_received", "_traction")
+CSV_FIELDS = ("rows",)
+RECORDER_FIELDS = ("_next",)
+WRITER_FIELDS = ("times",)                     # a particle writer also its particle count n
 
 
-def _numeric(value):
-    """A copy of value if it is state we save, else a sentinel."""
-    if isinstance(value, np.ndarray):
-        return value.copy()
-    if isinstance(value, _SCALARS):
-        return value
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        fields = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}
-        if all(isinstance(v, _SCALARS) for v in fields.values()):
-            return value      # a small immutable-style record (e.g. Kinematics): replaced whole
-        return _SKIP
-    if isinstance(value, list) and all(isinstance(v, (_SCALARS, np.ndarray)) for v in value):
-        return [v.copy() if isinstance(v, np.ndarray) else v for v in value]
-    if isinstance(value, dict) and all(isinstance(v, (_SCALARS, np.ndarray)) for v in value.values()):
-        return {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in value.items()}
-    return _SKIP
+class CheckpointError(CaseError):
+    """A checkpoint that cannot be used; the message names the file and what is wrong with it."""
 
 
-_SKIP = object()
-
-
-def capture(obj) -> dict:
-    out = {}
-    for name, value in vars(obj).items():
-        saved = _numeric(value)
-        if saved is not _SKIP:
-            out[name] = saved
+def checkpointed(loop) -> list[tuple[str, object, tuple[str, ...]]]:
+    """(stable name, object, its fields) of everything whose state makes up the run."""
+    out = [("loop", loop, LOOP_FIELDS), ("stats", loop.stats, STATS_FIELDS)]
+    if loop.solver is not None:
+        s = loop.solver
+        out += [("fluid", s, FLUID_FIELDS), ("particles", s.state, PARTICLE_FIELDS), ("rates", s.rates, RATE_FIELDS)]
+    for i, body in enumerate(loop.bodies):
+        fields = FREE_FALL_FIELDS if hasattr(body.motion, "_n") else MOTION_FIELDS
+        out.append((f"body{i}_motion", body.motion, fields))
+    for i, solid in enumerate(loop.solids):
+        out.append((f"solid{i}", solid.solver, SOLID_FIELDS))
+    for i, e in enumerate(loop.elastic):
+        out += [(f"elastic{i}", e, ELASTIC_FIELDS), (f"elastic{i}_solid", e.body.solver, SOLID_FIELDS)]
+    for i, obs in enumerate(loop.observers):
+        if hasattr(obs, "sink"):
+            out.append((f"observer{i}_csv", obs.sink, CSV_FIELDS))
+        if hasattr(obs, "writer"):
+            writer_fields = WRITER_FIELDS + (("n",) if hasattr(obs.writer, "n") else ())
+            out += [(f"observer{i}", obs, RECORDER_FIELDS), (f"observer{i}_writer", obs.writer, writer_fields)]
     return out
 
 
-def restore(obj, saved: dict) -> None:
-    for name, value in saved.items():
-        current = getattr(obj, name, None)
-        if isinstance(value, np.ndarray) and isinstance(current, np.ndarray) \
-                and current.shape == value.shape and current.dtype == value.dtype:
-            np.copyto(current, value)
-        elif isinstance(value, dict) and isinstance(current, dict):
-            for k, v in value.items():
-                if isinstance(v, np.ndarray) and isinstance(current.get(k), np.ndarray) \
-                        and current[k].shape == v.shape:
-                    np.copyto(current[k], v)
-                else:
-                    current[k] = v
-        else:
-            setattr(obj, name, value)
-
-
-def stateful_objects(loop) -> dict[str, object]:
-    """Every object whose attributes make up the run's state, by a stable name."""
-    objs: dict[str, object] = {"loop": loop, "stats": loop.stats}
-    if loop.solver is not None:
-        s = loop.solver
-        objs.update({"fluid": s, "particles": s.state, "rates": s.rates, "grid": s.grid})
-    for i, body in enumerate(loop.bodies):
-        objs[f"body{i}"] = body
-        objs[f"body{i}.motion"] = body.motion
-    for i, solid in enumerate(loop.solids):
-        objs[f"solid{i}"] = solid
-        objs[f"solid{i}.solver"] = solid.solver
-    for i, e in enumerate(loop.elastic):
-        objs[f"elastic{i}"] = e
-        objs[f"elastic{i}.body"] = e.body
-        objs[f"elastic{i}.solver"] = e.body.solver
-    for i, obs in enumerate(loop.observers):
-        objs[f"observer{i}"] = obs
-        for j, probe in enumerate(getattr(obs, "probes", [])):
-            objs[f"observer{i}.probe{j}"] = probe
-        for attr in ("sink", "writer"):
-            if hasattr(obs, attr):
-                objs[f"observer{i}.{attr}"] = getattr(obs, attr)
-    return objs
+def _stored(value):
+    """A field as HDF5 stores it: arrays as they are, kinematics as a 6-vector, lists as arrays."""
+    if isinstance(value, Kinematics):
+        return np.array([value.x, value.y, value.vx, value.vy, value.ax, value.ay])
+    if isinstance(value, list):
+        return np.asarray(value, dtype=np.float64)
+    return value
 
 
 def write_checkpoint(run_dir: Path, loop, meta: dict) -> Path:
-    """All state to run_dir/checkpoint.pkl through a temporary file and a rename."""
-    payload = {"meta": meta, "state": {name: capture(obj) for name, obj in stateful_objects(loop).items()}}
+    """The run's state into run_dir/checkpoint.h5, through a temporary file and a rename."""
     path = run_dir / FILE
-    tmp = path.with_suffix(".pkl.tmp")
-    with open(tmp, "wb") as fh:
-        pickle.dump(payload, fh, protocol=pickle.HIGHEST_PROTOCOL)
-        fh.flush()
+    tmp = path.with_suffix(".h5.tmp")
+    with h5py.File(tmp, "w") as h5:
+        h5.attrs["format"] = FORMAT
+        h5.attrs["version"] = VERSION
+        h5.attrs["meta"] = json.dumps(meta)
+        for name, obj, fields in checkpointed(loop):
+            g = h5.create_group(name)
+            for field in fields:
+                g.create_dataset(field, data=_stored(getattr(obj, field)))
+    with open(tmp, "rb+") as fh:
         os.fsync(fh.fileno())
     os.replace(tmp, path)
     return path
 
 
 def read_checkpoint(run_dir: Path) -> dict:
-    with open(run_dir / FILE, "rb") as fh:
-        return pickle.load(fh)
+    """{"meta": dict, "state": {object: {field: array or number}}}; CheckpointError if unusable."""
+    path = run_dir / FILE
+    try:
+        with h5py.File(path, "r") as h5:
+            if h5.attrs.get("format") != FORMAT:
+                raise CheckpointError(f"{path}: not a wcsph-spim checkpoint (format {h5.attrs.get('format')!r})")
+            version = int(h5.attrs.get("version", -1))
+            if version != VERSION:
+                raise CheckpointError(f"{path}: checkpoint version {version}; this wcsph-spim reads version "
+                                      f"{VERSION} (finish the run with the version that wrote it, or start it again)")
+            meta = json.loads(h5.attrs["meta"])
+            state = {name: {field: ds[()] for field, ds in group.items()} for name, group in h5.items()}
+    except CheckpointError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError) as exc:      # truncated, corrupted, not HDF5
+        raise CheckpointError(f"{path}: not a readable checkpoint ({type(exc).__name__}: {exc})") from None
+    return {"meta": meta, "state": state}
 
 
-def restore_loop(loop, payload: dict) -> None:
-    objs = stateful_objects(loop)
+def _restored(path: Path, where: str, current, saved):
+    """The saved value in the form the live field has, or CheckpointError when it does not fit."""
+    if isinstance(current, np.ndarray):
+        if not isinstance(saved, np.ndarray) or saved.shape != current.shape or saved.dtype != current.dtype:
+            got = f"{saved.dtype}{list(saved.shape)}" if isinstance(saved, np.ndarray) else type(saved).__name__
+            raise CheckpointError(f"{path}: {where} is {got} where this scene has "
+                                  f"{current.dtype}{list(current.shape)}: the checkpoint does not fit the case")
+        return saved
+    if isinstance(current, Kinematics):
+        if np.shape(saved) != (6,):
+            raise CheckpointError(f"{path}: {where} is not a body's kinematics (6 numbers)")
+        return Kinematics(*(float(v) for v in saved))
+    if isinstance(current, list):
+        return [float(v) for v in np.atleast_1d(saved)]
+    if np.ndim(saved) != 0:
+        raise CheckpointError(f"{path}: {where} should be one number")
+    for kind in (bool, int, float):          # bool first: it is an int too
+        if isinstance(current, kind):
+            return kind(saved)
+    return float(saved)
+
+
+def restore_loop(loop, payload: dict, path: Path) -> None:
+    """Put the checkpoint's state into a loop built from the same case (arrays copied in place, so
+    views other objects hold stay views)."""
     state = payload["state"]
-    missing = sorted(set(state) ^ set(objs))
-    if missing:
-        raise ValueError(f"checkpoint does not fit this scene (objects differ: {missing})")
-    for name, obj in objs.items():
-        restore(obj, state[name])
+    entries = checkpointed(loop)
+    extra = sorted(set(state) - {name for name, _, _ in entries})
+    if extra:
+        raise CheckpointError(f"{path}: objects {extra} are not in this scene: the checkpoint does not fit the case")
+    for name, obj, fields in entries:
+        if name not in state:
+            raise CheckpointError(f"{path}: no '{name}' state: the checkpoint does not fit the case")
+        for field in fields:
+            if field not in state[name]:
+                raise CheckpointError(f"{path}: '{name}' has no field '{field}'")
+            current = getattr(obj, field)
+            value = _restored(path, f"{name}.{field}", current, state[name][field])
+            if isinstance(current, np.ndarray):
+                np.copyto(current, value)
+            else:
+                setattr(obj, field, value)
