@@ -27,6 +27,7 @@ from scipy.spatial import cKDTree
 from wcsph_spim.analysis.hydroelastic.case_theory import elastic_theory
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.case.schema import SolidPressureProbe
+from wcsph_spim.coupling import node_fluid_forces
 from wcsph_spim.fluid import equations as eq
 from wcsph_spim.fluid.neighbours import CellGrid
 from wcsph_spim.scene import build_scene
@@ -69,8 +70,8 @@ def main() -> None:
             vx, vy = np.ascontiguousarray(vel[:, 0]), np.ascontiguousarray(vel[:, 1])
             rho, p = g["density_kg_per_m3"][:].copy(), g["pressure_Pa"][:].copy()
             grid.build(x, y)
-            eq.dummy_pairwise_forces(body.start, body.stop, nf, x, y, vx, vy, rho, p, mass, params.h, params.c0,
-                                     params.alpha, *grid.args(), loads)
+            node_fluid_forces(body.start, body.stop, nf, x, y, vx, vy, rho, p, mass, params.h, params.c0,
+                              params.alpha, *grid.args(), loads)
             nx, ny = x[body.start:body.stop], y[body.start:body.stop]
             normal = loads @ inward
             right = nx > 0.0
@@ -80,7 +81,7 @@ def main() -> None:
             # the fluid's wall: s/2 outside the lowest node near the bin centre, along the outward normal
             wall = np.array([[c, ny[right & (np.abs(nx - c) < s)].min()] for c in centres]) - 0.5 * s * inward
             probe = np.zeros(centres.size)
-            eq.shepard_fluid_pressure(wall[:, 0].copy(), wall[:, 1].copy(), nf, x, y, p, params.h, *grid.args(),
+            eq.shepard_fluid_pressure(wall[:, 0].copy(), wall[:, 1].copy(), nf, x, y, p, params.h, *grid.point_args(),
                                       probe)
             th = np.array([np.interp(t, t_theory, theory.columns[f"Q{i}_pressure_Pa"]) for i in range(points.size)])
             th = th.reshape(centres.size, samples.size).mean(axis=1)

@@ -125,8 +125,8 @@ def test_surface_load_probe_reads_a_uniform_pressure_anywhere_on_the_plate(x_m, 
     scene = build_scene(load_case(CASES / "hydrostatic_plate.yaml").case, CASES)
     e = scene.elastic[0]
     top = face_segments(e, "top_face")
-    e.fluid_load_N_per_m[:] = 0.0
-    face_forces(e.body.solver.positions(), top, 1.0e6, e.fluid_load_N_per_m)
+    e.fluid_load[:] = 0.0
+    face_forces(e.body.solver.positions(), top, 1.0e6, e.fluid_load)
     segment, nodes, weights, length = e.body.surface_window(x_m, 0.0, window_m, top)
     probe = SolidLoadValue(columns=["p"], elastic=e, segment=segment, nodes=nodes, weights=weights, length_m=length)
     assert length == pytest.approx(min(x_m + window_m / 2, 1.0) - max(x_m - window_m / 2, 0.0))

@@ -1,7 +1,9 @@
-"""Command line: `wcsph-spim run | validate | cases`.
+"""Command line: `wcsph-spim run | validate | cases | plot | convergence | theory | stability`.
 
-Exit codes: 0 success; 2 a case file or option that cannot be used (nothing is written);
-3 a run stopped by a guard (outputs flushed, cause in summary.json).
+Exit codes: 0 success; 1 (stability) a scenario blew up uncaught; 2 a case file, option or
+checkpoint that cannot be used, or a run too large for the machine (nothing is written); 3 a run
+stopped by a guard (outputs flushed, cause in summary.json); 130 stopped by SIGINT / SIGTERM after
+a checkpoint.
 """
 
 from __future__ import annotations

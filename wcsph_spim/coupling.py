@@ -9,6 +9,10 @@ The solid's mesh nodes are the fluid's dummy particles of that body. Each fluid 
    'pressure_traction': follower tractions f_I = -sum_{boundary segments at I} p n L / 2 (deformed
    n, L), p the mean of the segment's two dummy pressures (NUMERICS.md section 3);
 4. the solid advances over the fluid step, sub-cycled at its own stable step, with that load held.
+
+This module is the coupling's one home: the time loop calls `ElasticBody.take_fluid_load` after
+the fluid's half-step evaluation and `ElasticBody.advance` once the fluid has stepped; the
+node-side reaction kernel `node_fluid_forces` sits here beside them.
 """
 
 from __future__ import annotations
@@ -16,8 +20,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
+from .fluid.equations import pair_momentum_coeff
+from .fluid.kernel import NORM_2D
+from .fluid.neighbours import particle_cells
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
 from .state import ParticleState
@@ -62,7 +69,7 @@ def boundary_segments(mesh: TriMesh) -> np.ndarray:
 
 @njit(cache=True)
 def count_inside_triangles(n_fluid, x, y, nodes_x, nodes_y, triangles, x0, y0, inv_cell, ncx, ncy,
-                           cell_of, cell_start, sorted_index):
+                           cell_start, sorted_index):
     """Fluid particles inside any deformed triangle of a solid: they have crossed its surface."""
     count = 0
     first = -1
@@ -76,20 +83,59 @@ def count_inside_triangles(n_fluid, x, y, nodes_x, nodes_y, triangles, x0, y0, i
         cx1 = min(int(np.floor((max(xa, xb, xc) - x0) * inv_cell)), ncx - 1)
         cy0 = max(int(np.floor((min(ya, yb, yc) - y0) * inv_cell)), 0)
         cy1 = min(int(np.floor((max(ya, yb, yc) - y0) * inv_cell)), ncy - 1)
-        for cy in range(cy0, cy1 + 1):
-            for cx in range(cx0, cx1 + 1):
-                cc = cy * ncx + cx
-                for k in range(cell_start[cc], cell_start[cc + 1]):
-                    f = sorted_index[k]
-                    if f >= n_fluid:
-                        continue
-                    l1 = ((x[f] - xa) * (yc - ya) - (xc - xa) * (y[f] - ya)) / det
-                    l2 = ((xb - xa) * (y[f] - ya) - (x[f] - xa) * (yb - ya)) / det
-                    if l1 > 1e-9 and l2 > 1e-9 and l1 + l2 < 1.0 - 1e-9:
-                        count += 1
-                        if first < 0:
-                            first = f
+        for cy in range(cy0, cy1 + 1):       # the cells under the triangle's bounding box
+            if cx0 > cx1:
+                break
+            for k in range(cell_start[cy * ncx + cx0], cell_start[cy * ncx + cx1 + 1]):
+                f = sorted_index[k]
+                if f >= n_fluid:
+                    continue
+                l1 = ((x[f] - xa) * (yc - ya) - (xc - xa) * (y[f] - ya)) / det
+                l2 = ((xb - xa) * (y[f] - ya) - (x[f] - xa) * (yb - ya)) / det
+                if l1 > 1e-9 and l2 > 1e-9 and l1 + l2 < 1.0 - 1e-9:
+                    count += 1
+                    if first < 0:
+                        first = f
     return count, first
+
+
+@njit(cache=True, parallel=True)
+def node_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
+                      ncx, ncy, cell_of, cell_start, sorted_index, out):
+    """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
+    the pressure and viscous pair terms of `fluid_rates` (the same `pair_momentum_coeff`), gathered
+    on the dummy side, so their sum is minus the group's part of sum_a m_a dv_a/dt."""
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    viscosity = alpha * h * c0
+    inv_h = 1.0 / h
+    grad_norm = -5.0 * NORM_2D / (h * h * h * h)    # grad_a W = grad_norm t^3 r_aw, t = 1 - q/2
+    for w in prange(start, stop):
+        fx = 0.0
+        fy = 0.0
+        c = cell_of[w]
+        if c >= 0:
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, ncx, ncy)
+            for yy in range(y_lo, y_hi):
+                for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
+                    a = sorted_index[k]
+                    if a >= n_fluid:
+                        continue
+                    dx = x[a] - x[w]
+                    dy = y[a] - y[w]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max or r2 == 0.0:
+                        continue
+                    t = 1.0 - 0.5 * np.sqrt(r2) * inv_h
+                    coeff = pair_momentum_coeff(p[a] / (rho[a] * rho[a]), p[w] / (rho[w] * rho[w]),
+                                                (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy, rho[a] + rho[w],
+                                                1.0 / (r2 + eps), viscosity)
+                    # force on a from w: -m_a m_w coeff grad_a W_aw; on w: its negative
+                    s = mass[a] * mass[w] * coeff * grad_norm * t * t * t
+                    fx += s * dx
+                    fy += s * dy
+        out[w - start, 0] = fx
+        out[w - start, 1] = fy
 
 
 def face_node_normals(positions: np.ndarray, segments: np.ndarray, nodes: np.ndarray) -> np.ndarray:
@@ -123,22 +169,17 @@ class ElasticBody:
 
     def __post_init__(self) -> None:
         self.segments = boundary_segments(self.body.mesh)
-
-        self._traction = np.zeros_like(self.body.solver.u)
+        self.fluid_load = np.zeros_like(self.body.solver.u)   # (nodes, 2) fluid load held over the step [N/m]
         self._seg_pressure = np.zeros(len(self.segments))
         self.n_nodes = len(self.body.mesh.nodes)
         self._all_forces = np.zeros((self.stop - self.start, 2))
+        self._loads = np.zeros_like(self.body.solver.u)
         spec = self.body.spec
         self._dry_segments = self.body.mesh.faces[spec.dry_face] if spec.dry_face else None
 
     @property
     def name(self) -> str:
         return self.body.name
-
-    @property
-    def fluid_load_N_per_m(self) -> np.ndarray:
-        """(nodes, 2) fluid load on each node captured at the last step (what the solid was given)."""
-        return self._traction
 
     def place(self, state: ParticleState) -> None:
         """Node positions and velocities -> dummy particles. Their acceleration in the Adami term
@@ -162,10 +203,14 @@ class ElasticBody:
             state.vx[g] = s.v[self.ghost_hosts, 0]
             state.vy[g] = s.v[self.ghost_hosts, 1]
 
+    # -- fluid -> solid --------------------------------------------------------------------
     def fluid_loads(self, fluid, out: np.ndarray) -> np.ndarray:
-        """Nodal loads of the fluid [N/m], into `out`, as the case's `fluid_load` says."""
+        """Nodal loads of the fluid [N/m], into `out`, as the case's `fluid_load` says; the fluid's
+        cell list must be current (it is after an evaluation, until the next sort)."""
         if self.body.spec.fluid_load == "pairwise":
-            fluid.dummy_forces(self.start, self.stop, self._all_forces)
+            s, p = fluid.state, fluid.params
+            node_fluid_forces(self.start, self.stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h,
+                              p.c0, p.alpha, *fluid.grid.args(), self._all_forces)
             out[:] = self._all_forces[: self.n_nodes]
             if self.ghost_hosts.size:
                 np.add.at(out, self.ghost_hosts, self._all_forces[self.n_nodes:])
@@ -180,20 +225,31 @@ class ElasticBody:
         face_forces(self.body.solver.positions(), self.segments, self._seg_pressure, out)
         return out
 
-    def capture_fluid_load(self, fluid) -> None:
-        """Take the fluid's load on the nodes from the evaluation just done (t_n + dt/2): the same
-        state whose pairwise forces moved the fluid, so the two impulses match."""
-        self.fluid_loads(fluid, self._traction)
+    def take_fluid_load(self, fluid, group_forces: np.ndarray, dt: float) -> None:
+        """Step 3, after the fluid's half-step evaluation (t_n + dt/2): the load on the nodes from the
+        same state whose pairwise forces move the fluid over dt, and the impulse the fluid feels."""
+        self.fluid_loads(fluid, self.fluid_load)
+        self.impulse_from_fluid += dt * group_forces[self.group]
 
+    # -- the solid over the fluid step -----------------------------------------------------
     def loads(self, t: float, out: np.ndarray) -> np.ndarray:
         """Case loads + the captured fluid load + gravity on the solid."""
         self.body.external_forces(t, out)
-        out += self._traction
+        out += self.fluid_load
         if self.gravity_m_per_s2:
             out[:, 1] -= self.gravity_m_per_s2 * self.body.solver.mass
         return out
 
+    def advance(self, t_n: float, dt: float, state: ParticleState) -> int:
+        """Step 4: the solid over [t_n, t_n + dt] with the load held (sub-cycled), then step 1 for
+        the next fluid step (nodes -> dummies). Returns the number of substeps."""
+        self.loads(t_n, self._loads)
+        self.impulse_received += dt * self.fluid_load.sum(axis=0)
+        substeps = self.body.solver.advance(dt, self._loads)
+        self.place(state)
+        return substeps
+
     def penetrations(self, state: ParticleState, grid) -> tuple[int, int]:
         pos = self.body.solver.positions()
         return count_inside_triangles(state.n_fluid, state.x, state.y, np.ascontiguousarray(pos[:, 0]),
-                                      np.ascontiguousarray(pos[:, 1]), self.body.mesh.triangles, *grid.args())
+                                      np.ascontiguousarray(pos[:, 1]), self.body.mesh.triangles, *grid.point_args())

@@ -181,7 +181,7 @@ class SolidLoadValue:
         a, b = self.elastic.body.solver.positions()[self.segment]
         e = b - a
         inward = np.array([-e[1], e[0]]) / np.hypot(*e)
-        load = self.elastic.fluid_load_N_per_m[self.nodes]
+        load = self.elastic.fluid_load[self.nodes]
         return [float(self.weights @ (load @ inward)) / self.length_m]
 
 

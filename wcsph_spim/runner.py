@@ -22,7 +22,8 @@ import numpy as np
 from . import __version__
 from .analysis.reference import Curve, compare, load_curve
 from .case.loader import CaseError, LoadedCase, resolved_yaml
-from .fluid.solver import FluidSolver, SimulationError
+from .core import SimulationError
+from .fluid.solver import FluidSolver
 from .io.atomic import write_text_atomic
 from .io.checkpoint import FILE as CHECKPOINT_FILE
 from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint

@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .analysis.reference import read_reference_csv
 from .bodies.geometry import body_fitted_shell, distance_to_boundary, point_in_polygon
 from .bodies.motion import ConstantVelocity, FreeFallHeave, VelocityHistory
 from .bodies.rigid import RigidBody
@@ -20,22 +19,10 @@ from .case.body_schema import Body
 from .case.schema import Case
 from .solid.body import SolidBody
 from .solid.mesh import MeshError
+from .core import FluidParameters
+from .io.tables import read_reference_csv
 from .state import ParticleState
 from .coupling import ElasticBody, node_dummy_volumes
-
-
-@dataclass(frozen=True)
-class FluidParameters:
-    rho0: float
-    c0: float
-    h: float
-    dx: float
-    gx: float
-    gy: float
-    alpha: float
-    delta: float
-    hydrostatic_correction: bool
-    surface_threshold: float   # <= 0: no free-surface detection
 
 
 @dataclass
@@ -115,18 +102,20 @@ def build_scene(case: Case, case_dir: Path | None = None) -> Scene:
     return build_fluid_scene(case, case_dir, solids)
 
 
-def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]) -> Scene:
-    f = case.fluid
-    d = case.discretisation
-    dx, h = d.dx_m, d.h_m
-    rho0, c0, g = f.density_kg_per_m3, f.sound_speed_m_per_s, f.gravity_m_per_s2
+def fluid_parameters(case: Case) -> FluidParameters:
+    f, d = case.fluid, case.discretisation
     diffusion = f.density_diffusion
-    params = FluidParameters(
-        rho0=rho0, c0=c0, h=h, dx=dx, gx=0.0, gy=-g, alpha=f.artificial_viscosity_alpha,
-        delta=diffusion.delta if diffusion else 0.0,
+    return FluidParameters(
+        rho0=f.density_kg_per_m3, c0=f.sound_speed_m_per_s, h=d.h_m, dx=d.dx_m, gx=0.0, gy=-f.gravity_m_per_s2,
+        alpha=f.artificial_viscosity_alpha, delta=diffusion.delta if diffusion else 0.0,
         hydrostatic_correction=bool(diffusion and diffusion.hydrostatic_correction),
         surface_threshold=f.free_surface_threshold if f.free_surface_threshold is not None else 0.0)
 
+
+def water_particles(case: Case) -> tuple[np.ndarray, ...]:
+    """(x, y, rho, p) of the water blocks on the lattice, at rest with hydrostatic density."""
+    f, dx = case.fluid, case.discretisation.dx_m
+    rho0, c0, g = f.density_kg_per_m3, f.sound_speed_m_per_s, f.gravity_m_per_s2
     fx, fy, frho, fp = [], [], [], []
     for block in f.blocks:
         bx, by = lattice(block.x_min_m, block.x_max_m, block.y_min_m, block.y_max_m, dx)
@@ -135,36 +124,90 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         fy.append(by)
         fp.append(rho0 * g * depth)                      # hydrostatic start, p = rho0 g depth
         frho.append(rho0 + rho0 * g * depth / c0 ** 2)   # inverse of p = c0^2 (rho - rho0)
-    fx, fy, frho, fp = (np.concatenate(a) for a in (fx, fy, frho, fp))
+    return tuple(np.concatenate(a) for a in (fx, fy, frho, fp))
 
-    # bodies: body-fitted dummy layers (docs/NUMERICS-notes.md); water inside a body, or closer
-    # than dx/2 to its surface, is removed
+
+def carve_bodies(case: Case, water: tuple[np.ndarray, ...]):
+    """Rigid bodies' body-fitted dummy layers (docs/NUMERICS-notes.md item 9), and the water with
+    what lies inside a body, or closer than dx/2 to its surface, removed."""
+    d = case.discretisation
+    dx = d.dx_m
     level = case.still_water_level_m
-    body_parts = []
+    parts = []
     for body in case.bodies:
         verts = np.array(body.body_vertices(), dtype=np.float64)
         x0, y0 = body.x_m, level + body.start_gap_m - body.lowest_y()
         world = verts + [x0, y0]
         lx, ly = body_fitted_shell(verts, dx, d.resolved_wall_layers)
-        keep = ~point_in_polygon(fx, fy, world)
-        keep &= distance_to_boundary(fx, fy, world) >= 0.5 * dx - 1e-9
-        fx, fy, frho, fp = fx[keep], fy[keep], frho[keep], fp[keep]
-        body_parts.append((body, verts, x0, y0, lx, ly))
+        keep = ~point_in_polygon(water[0], water[1], world)
+        keep &= distance_to_boundary(water[0], water[1], world) >= 0.5 * dx - 1e-9
+        water = tuple(a[keep] for a in water)
+        parts.append((body, verts, x0, y0, lx, ly))
+    return parts, water
 
-    # elastic solids: their mesh nodes are dummy particles, each standing for a cell of size s, so
-    # the fluid's wall lies s/2 outside the boundary nodes; water inside a solid, or closer than
-    # (s + dx)/2 to a node, is removed
+
+def carve_solids(solids: list[SolidBody], dx: float, water: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """Elastic solids: their mesh nodes are dummy particles, each standing for a cell of size s, so
+    the fluid's wall lies s/2 outside the boundary nodes; water inside a solid, or closer than
+    (s + dx)/2 to a node, is removed."""
     for solid in solids:
         reach = 0.5 * (solid.node_spacing + dx) * (1.0 - 1e-6)
-        near, _ = cKDTree(solid.mesh.nodes).query(np.column_stack([fx, fy]), distance_upper_bound=reach)
-        keep = ~np.isfinite(near) & ~inside_mesh(fx, fy, solid.mesh)
-        fx, fy, frho, fp = fx[keep], fy[keep], frho[keep], fp[keep]
+        near, _ = cKDTree(solid.mesh.nodes).query(np.column_stack(water[:2]), distance_upper_bound=reach)
+        keep = ~np.isfinite(near) & ~inside_mesh(water[0], water[1], solid.mesh)
+        water = tuple(a[keep] for a in water)
+    return water
 
+
+def ghost_rows(solid: SolidBody) -> tuple[np.ndarray, np.ndarray]:
+    """(host node, depth) of the ghost dummies behind a solid's dry face (item 17), none without one."""
+    spec = solid.spec
+    if not (spec.dry_face and spec.dry_layers):
+        return np.zeros(0, np.int64), np.zeros(0)
+    if spec.dry_face not in solid.mesh.faces:
+        raise MeshError(f"solid '{solid.name}' dry_face: no face '{spec.dry_face}'; the mesh has "
+                        f"{sorted(solid.mesh.faces)}")
+    face_nodes = np.unique(solid.mesh.faces[spec.dry_face])
+    layers = np.arange(1, spec.dry_layers + 1)
+    return np.repeat(face_nodes, layers.size), np.tile(layers * solid.node_spacing, face_nodes.size)
+
+
+def first_contact_time(case: Case, bodies: list[RigidBody], body_parts, solids: list[SolidBody]) -> float:
+    """Simulated time at which the first body or solid with a start gap touches the water (0: at once)."""
+    times = [b.motion.first_contact_time(spec.start_gap_m, case.fluid.gravity_m_per_s2)
+             for b, (spec, *_rest) in zip(bodies, body_parts)]
+    times += [s.spec.start_gap_m / -s.spec.carrier_velocity_m_per_s[1] for s in solids
+              if s.spec.start_gap_m is not None and s.spec.carrier_velocity_m_per_s[1] < 0.0]
+    return min(times, default=0.0)
+
+
+def walls_and_domain(case: Case, h: float):
+    """Regions no fluid may enter (a particle penetrates a wall when it crosses the wall's first
+    layer of dummies) and the box the particles may reach."""
+    t, dx = case.tank, case.discretisation.dx_m
+    thick = case.discretisation.resolved_wall_layers * dx
+    half = 0.5 * dx
+    solid_boxes = np.array([
+        [t.x_min_m - thick, t.x_min_m - half, t.y_min_m - thick, t.y_max_m],
+        [t.x_max_m + half, t.x_max_m + thick, t.y_min_m - thick, t.y_max_m],
+        [t.x_min_m - thick, t.x_max_m + thick, t.y_min_m - thick, t.y_min_m - half],
+    ])
+    height = t.y_max_m - t.y_min_m
+    domain = (t.x_min_m - thick - 2 * h, t.x_max_m + thick + 2 * h,
+              t.y_min_m - thick - 2 * h, t.y_max_m + max(height, 1.0))
+    return solid_boxes, domain
+
+
+def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]) -> Scene:
+    params = fluid_parameters(case)
+    dx, rho0 = params.dx, params.rho0
+    body_parts, water = carve_bodies(case, water_particles(case))
+    fx, fy, frho, fp = carve_solids(solids, dx, water)
+
+    # particle order: fluid, tank walls (group 0), each rigid body, each elastic solid (+ its ghosts)
     wx, wy = tank_dummies(case)
     n_fluid = fx.size
     xs, ys, groups = [fx, wx], [fy, wy], [np.full(n_fluid, -1, np.int32), np.zeros(wx.size, np.int32)]
     bodies, start = [], n_fluid + wx.size
-    first_contact = 0.0
     for group, (body, verts, x0, y0, lx, ly) in enumerate(body_parts, start=1):
         motion = build_motion(body, x0, y0, case, case_dir)
         bodies.append(RigidBody(name=body.name, group=group, start=start, stop=start + lx.size, local_x=lx,
@@ -173,26 +216,10 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         ys.append(ly + y0)
         groups.append(np.full(lx.size, group, np.int32))
         start += lx.size
-        t_contact = motion.first_contact_time(body.start_gap_m, g)
-        first_contact = t_contact if first_contact == 0.0 else min(first_contact, t_contact)
     elastic = []
-    for solid in solids:
-        gap = solid.spec.start_gap_m
-        if gap is not None and solid.spec.carrier_velocity_m_per_s[1] < 0.0:
-            t_contact = gap / -solid.spec.carrier_velocity_m_per_s[1]
-            first_contact = t_contact if first_contact == 0.0 else min(first_contact, t_contact)
     for group, solid in enumerate(solids, start=len(bodies) + 1):
-        n_nodes = len(solid.mesh.nodes)
-        hosts, depths = np.zeros(0, np.int64), np.zeros(0)
-        if solid.spec.dry_face and solid.spec.dry_layers:
-            if solid.spec.dry_face not in solid.mesh.faces:
-                raise MeshError(f"solid '{solid.name}' dry_face: no face '{solid.spec.dry_face}'; the mesh has "
-                                f"{sorted(solid.mesh.faces)}")
-            face_nodes = np.unique(solid.mesh.faces[solid.spec.dry_face])
-            layers = np.arange(1, solid.spec.dry_layers + 1)
-            hosts = np.repeat(face_nodes, layers.size)
-            depths = np.tile(layers * solid.node_spacing, face_nodes.size)
-        n = n_nodes + hosts.size
+        hosts, depths = ghost_rows(solid)
+        n = len(solid.mesh.nodes) + hosts.size
         elastic.append(ElasticBody(body=solid, group=group, start=start, stop=start + n,
                                    gravity_m_per_s2=solid.spec.gravity_m_per_s2, ghost_hosts=hosts,
                                    ghost_depths=depths))
@@ -217,19 +244,8 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         volume = node_dummy_volumes(body.body.mesh, body.body.node_spacing)
         initial.mass[body.start:body.start + volume.size] = rho0 * volume
         body.place(initial)
-
-    t = case.tank
-    thick = d.resolved_wall_layers * dx
-    # a fluid particle penetrates a wall when it crosses the wall's first layer of dummy particles
-    half = 0.5 * dx
-    solid_boxes = np.array([
-        [t.x_min_m - thick, t.x_min_m - half, t.y_min_m - thick, t.y_max_m],
-        [t.x_max_m + half, t.x_max_m + thick, t.y_min_m - thick, t.y_max_m],
-        [t.x_min_m - thick, t.x_max_m + thick, t.y_min_m - thick, t.y_min_m - half],
-    ])
-    height = t.y_max_m - t.y_min_m
-    domain = (t.x_min_m - thick - 2 * h, t.x_max_m + thick + 2 * h,
-              t.y_min_m - thick - 2 * h, t.y_max_m + max(height, 1.0))
+    solid_boxes, domain = walls_and_domain(case, params.h)
     names = ["tank"] + [b.name for b in bodies] + [b.name for b in elastic]
     return Scene(case=case, params=params, initial=initial, group_names=names, solid_boxes=solid_boxes,
-                 domain=domain, bodies=bodies, first_contact_s=first_contact, solids=[], elastic=elastic)
+                 domain=domain, bodies=bodies, first_contact_s=first_contact_time(case, bodies, body_parts, solids),
+                 solids=[], elastic=elastic)

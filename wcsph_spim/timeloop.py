@@ -17,7 +17,8 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from .fluid.solver import FluidSolver, SimulationError
+from .core import SimulationError
+from .fluid.solver import FluidSolver
 
 
 class Observer(Protocol):
@@ -62,7 +63,6 @@ class TimeLoop:
         groups = self.solver.rates.group_accel.shape[1] if self.solver is not None else 0
         self.group_impulse = np.zeros((groups, 2))
         self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
-        self._elastic_loads = [np.zeros_like(e.body.solver.u) for e in self.elastic]
         self.step = 0                 # the loop's own position: part of a checkpoint
         self.n_samples = 0
         self.next_sample = self.sample_interval_s
@@ -134,14 +134,12 @@ class TimeLoop:
         solver.update_from_level_n(0.5 * dt)      # predictor: phi^n + dt/2 F(phi^n)
         self._advance_bodies(t_n, 0.5 * dt, forces)
         solver.evaluate()                         # F(phi^{n+1/2})
-        for e in self.elastic:
-            e.capture_fluid_load(solver)
         if self.bodies or self.track_impulse or self.elastic:
             forces = solver.group_forces()
         if self.track_impulse:
             self.group_impulse += dt * forces     # what the update below applies, exactly
         for e in self.elastic:
-            e.impulse_from_fluid += dt * forces[e.group]
+            e.take_fluid_load(solver, forces, dt)
         solver.update_from_level_n(dt)            # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
         self._advance_bodies(t_n, dt, forces)
 
@@ -150,13 +148,9 @@ class TimeLoop:
             body.external_forces(t_n, load)
             substeps = body.solver.advance(dt, load)
             self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
-        for e, load in zip(self.elastic, self._elastic_loads):
-            # the fluid load of the half-step evaluation, held over dt
-            e.loads(t_n, load)
-            e.impulse_received += dt * e._traction.sum(axis=0)
-            substeps = e.body.solver.advance(dt, load)
+        for e in self.elastic:                    # coupling.py: the half-step fluid load, held over dt
+            substeps = e.advance(t_n, dt, self.solver.state)
             self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
-            e.place(self.solver.state)
 
     def _stable_dt(self) -> float:
         if self.fixed_dt_s is not None:

@@ -31,23 +31,6 @@ def distance_to_boundary(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -
     return d
 
 
-def shell_on_lattice(vertices: np.ndarray, dx: float, thickness: float, x_anchor: float, y_anchor: float):
-    """Lattice points x_anchor + (i + 1/2) dx, y_anchor + (j + 1/2) dx inside the polygon and within
-    `thickness` of its boundary: a body's layers of dummy particles on the fluid lattice."""
-    lo = vertices.min(axis=0)
-    hi = vertices.max(axis=0)
-    i0 = int(np.floor((lo[0] - x_anchor) / dx)) - 1
-    i1 = int(np.ceil((hi[0] - x_anchor) / dx)) + 1
-    j0 = int(np.floor((lo[1] - y_anchor) / dx)) - 1
-    j1 = int(np.ceil((hi[1] - y_anchor) / dx)) + 1
-    xs = x_anchor + (np.arange(i0, i1) + 0.5) * dx
-    ys = y_anchor + (np.arange(j0, j1) + 0.5) * dx
-    gx, gy = (a.ravel() for a in np.meshgrid(xs, ys, indexing="xy"))
-    keep = point_in_polygon(gx, gy, vertices)
-    keep[keep] = distance_to_boundary(gx[keep], gy[keep], vertices) <= thickness
-    return gx[keep], gy[keep]
-
-
 def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.ndarray, np.ndarray]:
     """Dummy particles in `layers` rows parallel to each face of a counter-clockwise polygon, at
     depths (k + 1/2) dx inside it, spaced about dx along the face. Where the rows of two faces meet

@@ -9,12 +9,28 @@ results do not depend on the number of threads. One rate evaluation is three pas
 2. `dummy_pressure`: Adami et al. (2012) pressure and density of the dummy particles;
 3. `fluid_rates`: continuity with delta-SPH, momentum with artificial viscosity, and the
    pairwise force of every wall or body group on each fluid particle, and the kernel sum.
+
+The pair force is one inlined helper (`pair_momentum_coeff`), shared with the reaction that the
+coupling gathers on a solid's nodes (coupling.py), so the two are the same arithmetic.
 """
 
 import numpy as np
 from numba import njit, prange
 
-from .kernel import NORM_2D, wendland_dwdr, wendland_w
+from .kernel import NORM_2D, wendland_w
+from .neighbours import particle_cells, point_cells
+
+
+@njit(cache=True, inline="always")
+def pair_momentum_coeff(p_rho2_a, p_rho2_b, v_dot_r, rho_sum, inv_r2eps, viscosity):
+    """p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab (paper eq. 1), with Monaghan (1992) viscosity
+    Pi_ab = -alpha h c0 (v_ab . r_ab) / (rhobar_ab (r^2 + 0.01 h^2)) for v_ab . r_ab < 0;
+    `viscosity` = alpha h c0, `rho_sum` = rho_a + rho_b = 2 rhobar_ab. The force on a from b is
+    -m_a m_b coeff grad_a W_ab."""
+    coeff = p_rho2_a + p_rho2_b
+    if v_dot_r < 0.0:
+        coeff -= 2.0 * viscosity * v_dot_r * inv_r2eps / rho_sum
+    return coeff
 
 
 @njit(cache=True, parallel=True)
@@ -30,7 +46,7 @@ def fluid_pressure(n_fluid, rho, kernel_sum, c0, rho0, surface_threshold, p, fre
 
 @njit(cache=True, parallel=True)
 def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_ay,
-                   x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index):
+                   ncx, ncy, cell_of, cell_start, sorted_index):
     """Adami, Hu & Adams (2012) eq. 27: p_w = [sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W] / sum_f W,
     and rho_w = rho0 + p_w / c0^2 from the inverse equation of state."""
     n = x.size
@@ -42,11 +58,9 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
         sry = 0.0
         c = cell_of[w]
         if c >= 0:
-            cx = c % ncx
-            cy = c // ncx
-            for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-                row = yy * ncx
-                for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, ncx, ncy)
+            for yy in range(y_lo, y_hi):
+                for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                     f = sorted_index[k]
                     if f >= n_fluid:
                         continue
@@ -69,8 +83,7 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
 
 @njit(cache=True, parallel=True, error_model="numpy")   # no zero-division checks in the pair loop
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
-                hydrostatic_correction, gx, gy,
-                x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index,
+                hydrostatic_correction, gx, gy, ncx, ncy, cell_of, cell_start, sorted_index,
                 ax, ay, drho, group_accel, kernel_sum, pack):
     """Rates of the fluid particles. `pack` (n x 8) is scratch for the neighbours' data in cell order.
 
@@ -119,12 +132,9 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         x_a, y_a, vx_a, vy_a = x[a], y[a], vx[a], vy[a]
         k_sum = w0 * mass[a] / rho_a
         p_rho2_a = p[a] / (rho_a * rho_a)
-        c = cell_of[a]
-        cx = c % ncx
-        cy = c // ncx
-        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            row = yy * ncx
-            for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], ncx, ncy)
+        for yy in range(y_lo, y_hi):
+            for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 b = sorted_index[k]
                 if b == a:
                     continue
@@ -152,10 +162,8 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
                     diff = rho_a - rho_b - hydrostatic * (gx * dx + gy * dy)
                     d_rho += diffusion * 2.0 * diff * (f * r2) * inv_r2eps * vol_b
                 # momentum
-                coeff = p_rho2_a + pack[k, 7]
-                v_dot_r = dvx * dx + dvy * dy
-                if v_dot_r < 0.0:
-                    coeff -= 2.0 * viscosity * v_dot_r * inv_r2eps / (rho_a + rho_b)
+                coeff = pair_momentum_coeff(p_rho2_a, pack[k, 7], dvx * dx + dvy * dy, rho_a + rho_b,
+                                            inv_r2eps, viscosity)
                 fx = -m_b * coeff * gwx
                 fy = -m_b * coeff * gwy
                 acc_x += fx
@@ -171,19 +179,16 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
 
 
 @njit(cache=True, parallel=True)
-def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h,
-                           x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out):
+def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h, x0, y0, inv_cell, ncx, ncy, cell_start, sorted_index, out):
     """Probe pressure: sum_f p_f W / sum_f W over the fluid around each point (NUMERICS.md 4);
     0 (dry: gauge pressure) where no fluid particle is within the kernel support."""
     r2max = 4.0 * h * h
     for i in prange(px.size):
-        cx = int(np.floor((px[i] - x0) * inv_cell))
-        cy = int(np.floor((py[i] - y0) * inv_cell))
         sw = 0.0
         sp = 0.0
-        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            row = yy * ncx
-            for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
+        y_lo, y_hi, x_lo, x_hi = point_cells(px[i], py[i], x0, y0, inv_cell, ncx, ncy)
+        for yy in range(y_lo, y_hi):
+            for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 f = sorted_index[k]
                 if f >= n_fluid:
                     continue
@@ -251,43 +256,3 @@ def count_inside_boxes(n_fluid, x, y, boxes):
                     first = i
                 break
     return count, first
-
-
-@njit(cache=True, parallel=True)
-def dummy_pairwise_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
-                          x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out):
-    """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
-    the pressure and viscous pairwise terms of `fluid_rates`, gathered on the dummy side, so their
-    sum equals minus the group's part of sum_a m_a dv_a/dt."""
-    r2max = 4.0 * h * h
-    eps = 0.01 * h * h
-    for w in prange(start, stop):
-        fx = 0.0
-        fy = 0.0
-        c = cell_of[w]
-        if c >= 0:
-            cx = c % ncx
-            cy = c // ncx
-            for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-                row = yy * ncx
-                for k in range(cell_start[row + max(cx - 1, 0)], cell_start[row + min(cx + 2, ncx)]):
-                    a = sorted_index[k]
-                    if a >= n_fluid:
-                        continue
-                    dx = x[a] - x[w]
-                    dy = y[a] - y[w]
-                    r2 = dx * dx + dy * dy
-                    if r2 >= r2max or r2 == 0.0:
-                        continue
-                    r = np.sqrt(r2)
-                    dwdr = wendland_dwdr(r, h)
-                    coeff = p[a] / (rho[a] * rho[a]) + p[w] / (rho[w] * rho[w])
-                    v_dot_r = (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy
-                    if v_dot_r < 0.0:
-                        coeff += -alpha * h * c0 * v_dot_r / (0.5 * (rho[a] + rho[w]) * (r2 + eps))
-                    # force on a from w: -m_a m_w coeff grad_a W_aw; on w: its negative
-                    s = mass[a] * mass[w] * coeff * dwdr / r
-                    fx += s * dx
-                    fy += s * dy
-        out[w - start, 0] = fx
-        out[w - start, 1] = fy

@@ -1,7 +1,14 @@
 """Cell-linked list with cell size 2h (the kernel support), built by a counting sort.
 
 `CellGrid` holds the fixed grid geometry and the reusable index arrays, so rebuilding the list
-every rate evaluation allocates nothing. Kernels visit the 3 x 3 cells around a particle.
+every rate evaluation allocates nothing. Kernels visit the 3 x 3 cells around a particle: the
+inlined helpers `particle_cells` / `point_cells` give that window, and each of its rows is one
+contiguous range of `sorted_index`:
+
+    y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], ncx, ncy)
+    for yy in range(y_lo, y_hi):
+        for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
+            b = sorted_index[k]
 """
 
 from __future__ import annotations
@@ -10,6 +17,22 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+
+
+@njit(cache=True, inline="always")
+def particle_cells(c, ncx, ncy):
+    """(y_lo, y_hi, x_lo, x_hi): the 3 x 3 window of cells around cell c, clipped to the grid."""
+    cx = c % ncx
+    cy = c // ncx
+    return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 2, ncx)
+
+
+@njit(cache=True, inline="always")
+def point_cells(px, py, x0, y0, inv_cell, ncx, ncy):
+    """The same window around a point that need not be a particle (a probe); empty off the grid."""
+    cx = int(np.floor((px - x0) * inv_cell))
+    cy = int(np.floor((py - y0) * inv_cell))
+    return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 2, ncx)
 
 
 @njit(cache=True)
@@ -43,7 +66,7 @@ def build_cell_list(x, y, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, cell_
 
 
 @njit(cache=True)
-def count_pairs_within(x, y, radius, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
+def count_pairs_within(x, y, radius, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
     """All ordered pairs (i, j), i != j, closer than `radius`, found through the cell list.
 
     With out_i.size == 0 only counts; used by tests and diagnostics, not by the solver.
@@ -55,22 +78,19 @@ def count_pairs_within(x, y, radius, x0, y0, inv_cell, ncx, ncy, cell_of, cell_s
         c = cell_of[i]
         if c < 0:
             continue
-        cx = c % ncx
-        cy = c // ncx
-        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                cc = yy * ncx + xx
-                for s in range(cell_start[cc], cell_start[cc + 1]):
-                    j = sorted_index[s]
-                    if j == i:
-                        continue
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    if dx * dx + dy * dy < r2max:
-                        if out_i.size > 0:
-                            out_i[k] = i
-                            out_j[k] = j
-                        k += 1
+        y_lo, y_hi, x_lo, x_hi = particle_cells(c, ncx, ncy)
+        for yy in range(y_lo, y_hi):
+            for s in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
+                j = sorted_index[s]
+                if j == i:
+                    continue
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                if dx * dx + dy * dy < r2max:
+                    if out_i.size > 0:
+                        out_i[k] = i
+                        out_j[k] = j
+                    k += 1
     return k
 
 
@@ -113,6 +133,9 @@ class CellGrid:
                                self.cell_of, self.cell_start, self.cell_fill, self.sorted_index)
 
     def args(self):
-        """The grid as the positional arguments every neighbour kernel takes."""
-        return (self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy,
-                self.cell_of, self.cell_start, self.sorted_index)
+        """The grid as the positional arguments of the kernels that visit a particle's neighbours."""
+        return (self.ncx, self.ncy, self.cell_of, self.cell_start, self.sorted_index)
+
+    def point_args(self):
+        """The grid as the positional arguments of the kernels that visit the particles near a point."""
+        return (self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy, self.cell_start, self.sorted_index)

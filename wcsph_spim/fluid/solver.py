@@ -8,18 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scene import FluidParameters
+from ..core import FluidParameters, SimulationError
 from ..state import FluidRates, ParticleState
 from . import equations as eq
 from .neighbours import CellGrid
-
-
-class SimulationError(RuntimeError):
-    """A run that cannot go on; the message names the cause, time, step and particle."""
-
-    def __init__(self, cause: str, message: str):
-        super().__init__(message)
-        self.cause = cause
 
 
 class FluidSolver:
@@ -93,14 +85,6 @@ class FluidSolver:
         nf = self.state.n_fluid
         return -np.einsum("a,agk->gk", self.state.mass[:nf], self.rates.group_accel)
 
-    def dummy_forces(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
-        """(stop - start, 2) pairwise fluid force on each of those dummy particles [N/m]; the cell
-        list must be current (it is after evaluate, until the next sort)."""
-        s, p = self.state, self.params
-        eq.dummy_pairwise_forces(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h, p.c0,
-                                 p.alpha, *self.grid.args(), out)
-        return out
-
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory."""
         s = self.state
@@ -116,4 +100,4 @@ class FluidSolver:
     def probe_pressure(self, px: np.ndarray, py: np.ndarray, out: np.ndarray) -> None:
         """Shepard fluid pressure at points; the cell list must be current (after evaluate)."""
         s = self.state
-        eq.shepard_fluid_pressure(px, py, s.n_fluid, s.x, s.y, s.p, self.params.h, *self.grid.args(), out)
+        eq.shepard_fluid_pressure(px, py, s.n_fluid, s.x, s.y, s.p, self.params.h, *self.grid.point_args(), out)

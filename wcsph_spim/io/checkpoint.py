@@ -39,7 +39,7 @@ MOTION_FIELDS = ("now",)                       # a body's kinematics; free fall 
 FREE_FALL_FIELDS = ("now", "_n")
 SOLID_FIELDS = ("u", "v", "f_int", "t", "_started", "substeps_last", "external_work", "support_work",
                 "strain_energy")
-ELASTIC_FIELDS = ("impulse_from_fluid", "impulse_received", "_traction")
+ELASTIC_FIELDS = ("impulse_from_fluid", "impulse_received", "fluid_load")
 CSV_FIELDS = ("rows",)
 RECORDER_FIELDS = ("_next",)
 WRITER_FIELDS = ("times",)                     # a particle writer also its particle count n

@@ -1,0 +1,29 @@
+"""Types every layer shares, kept at the bottom so nothing imports upward: the fluid's parameters
+(built by the scene, read by the fluid solver and the coupling) and the error that stops a run
+(raised by the fluid, the solids and the loop alike)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class FluidParameters:
+    rho0: float                # reference density [kg/m^3]
+    c0: float                  # artificial sound speed [m/s]
+    h: float                   # smoothing length [m]
+    dx: float                  # particle spacing [m]
+    gx: float                  # gravity [m/s^2]
+    gy: float
+    alpha: float               # Monaghan artificial viscosity [-]
+    delta: float               # delta-SPH coefficient [-] (0: off)
+    hydrostatic_correction: bool
+    surface_threshold: float   # <= 0: no free-surface detection
+
+
+class SimulationError(RuntimeError):
+    """A run that cannot go on; the message names the cause, time, step and particle."""
+
+    def __init__(self, cause: str, message: str):
+        super().__init__(message)
+        self.cause = cause
