@@ -83,3 +83,13 @@ def test_fluid_momentum_changes_by_weight_minus_forces_on_body_and_tank(constant
     change_x = h["fluid_momentum_x_kg_m_per_s_per_m"] - h["fluid_momentum_x_kg_m_per_s_per_m"][0]
     expected_x = -h["on_body_impulse_x_N_s_per_m"] - h["on_tank_impulse_x_N_s_per_m"]
     assert np.max(np.abs(change_x - expected_x)) < 0.01 * np.abs(change).max()
+
+
+def test_symmetric_wedge_entry_gives_no_horizontal_impulse(constant_velocity_wedge):
+    """The wedge, the lattice and the tank are mirror-symmetric about x = 0, so the fluid pushes the
+    body as much to the left as to the right: the horizontal impulse stays below 0.5 % of the
+    vertical one (the bar of the wall-pressure issue) at every sample."""
+    _, _, h = constant_velocity_wedge
+    ix, iy = h["on_body_impulse_x_N_s_per_m"], h["on_body_impulse_y_N_s_per_m"]
+    assert np.abs(iy[-1]) > 100.0
+    assert np.abs(ix).max() < 0.005 * np.abs(iy).max()

@@ -3,6 +3,7 @@ with a CaseError naming what is wrong; never another exception, never a tracebac
 
 from __future__ import annotations
 
+import functools
 import string
 from pathlib import Path
 
@@ -18,6 +19,22 @@ from wcsph_spim.cli import app
 
 SHIPPED = sorted(CASES.glob("*.yaml"))
 SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+SLOW_SETTINGS = settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+def fast_and_slow(**strategies):
+    """The same property twice: 150 examples in the fast suite, 1,500 under the slow marker."""
+    def make(body):
+        @functools.wraps(body)
+        def fast(*args, **kwargs):
+            return body(*args, **kwargs)
+
+        @functools.wraps(body)
+        def slow(*args, **kwargs):
+            return body(*args, **kwargs)
+
+        return SETTINGS(given(**strategies)(fast)), pytest.mark.slow(SLOW_SETTINGS(given(**strategies)(slow)))
+    return make
 
 leaf = st.one_of(st.none(), st.booleans(), st.integers(-10**12, 10**12),
                  st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=12))
@@ -47,9 +64,7 @@ def check(call) -> None:
         assert str(exc).strip(), "a refusal must say why"
 
 
-@SETTINGS
-@given(case=st.sampled_from(SHIPPED), data=st.data(), value=values)
-def test_any_override_of_a_real_field_is_accepted_or_refused_by_name(case, data, value):
+def override_of_a_real_field(case, data, value):
     parsed = yaml.safe_load(case.read_text())
     path = data.draw(st.sampled_from([p for p in leaf_paths(parsed) if p]))
     text = ".".join(path) + "=" + yaml.safe_dump(value, default_flow_style=True, width=10**6).strip()
@@ -58,15 +73,11 @@ def test_any_override_of_a_real_field_is_accepted_or_refused_by_name(case, data,
     check(lambda: load_case(case, [text]))
 
 
-@SETTINGS
-@given(case=st.sampled_from(SHIPPED), text=st.text(max_size=40))
-def test_any_override_text_is_accepted_or_refused(case, text):
+def override_text(case, text):
     check(lambda: load_case(case, [text]))
 
 
-@SETTINGS
-@given(data=st.data(), value=values)
-def test_a_case_file_with_any_value_anywhere_is_accepted_or_refused(tmp_path_factory, data, value):
+def case_file_with_any_value_anywhere(tmp_path_factory, data, value):
     case = data.draw(st.sampled_from(SHIPPED))
     parsed = yaml.safe_load(case.read_text())
     path = data.draw(st.sampled_from([p for p in leaf_paths(parsed) if p]))
@@ -79,12 +90,24 @@ def test_a_case_file_with_any_value_anywhere_is_accepted_or_refused(tmp_path_fac
     check(lambda: load_case(target))
 
 
-@SETTINGS
-@given(text=st.text(max_size=200))
-def test_any_file_text_is_accepted_or_refused(tmp_path_factory, text):
+def file_text(tmp_path_factory, text):
     target = tmp_path_factory.mktemp("c") / "case.yaml"
     target.write_text(text, encoding="utf-8")
     check(lambda: load_case(target))
+
+
+(test_any_override_of_a_real_field_is_accepted_or_refused_by_name,
+ test_any_override_of_a_real_field_is_accepted_or_refused_by_name_1500_examples) = fast_and_slow(
+    case=st.sampled_from(SHIPPED), data=st.data(), value=values)(override_of_a_real_field)
+(test_any_override_text_is_accepted_or_refused,
+ test_any_override_text_is_accepted_or_refused_1500_examples) = fast_and_slow(
+    case=st.sampled_from(SHIPPED), text=st.text(max_size=40))(override_text)
+(test_a_case_file_with_any_value_anywhere_is_accepted_or_refused,
+ test_a_case_file_with_any_value_anywhere_is_accepted_or_refused_1500_examples) = fast_and_slow(
+    data=st.data(), value=values)(case_file_with_any_value_anywhere)
+(test_any_file_text_is_accepted_or_refused,
+ test_any_file_text_is_accepted_or_refused_1500_examples) = fast_and_slow(
+    text=st.text(max_size=200))(file_text)
 
 
 @settings(max_examples=25, deadline=None)

@@ -1,0 +1,60 @@
+"""The time loop's integrator: second order in dt on a smooth problem, for the fluid particles and a
+free-falling rigid body stepped together (Monaghan 1989 predictor-corrector, NUMERICS.md section 1).
+
+The rates are those of two harmonic oscillators in place of the SPH equations (the fluid solver's
+`evaluate` is replaced): the loop's own stages, sample hitting and body coupling are what is tested."""
+
+import math
+
+import numpy as np
+
+from wcsph_spim.bodies.motion import FreeFallHeave
+from wcsph_spim.bodies.rigid import RigidBody
+from wcsph_spim.core import FluidParameters
+from wcsph_spim.fluid.solver import FluidSolver
+from wcsph_spim.state import ParticleState
+from wcsph_spim.timeloop import TimeLoop
+
+OMEGA_FLUID, OMEGA_BODY, G, MASS_BODY = 2.0 * math.pi, 3.0, 9.81, 50.0
+X_EQ, Y_EQ = 0.5, 2.0
+
+
+def oscillators(dt: float, end_s: float = 0.8):
+    state = ParticleState(x=np.array([X_EQ + 0.1, 0.0]), y=np.array([0.5, Y_EQ]), vx=np.zeros(2), vy=np.zeros(2),
+                          rho=np.full(2, 1000.0), p=np.zeros(2), mass=np.array([1.0, 1.0]),
+                          group=np.array([-1, 1], np.int32), n_fluid=1)
+    params = FluidParameters(rho0=1000.0, c0=10.0, h=0.01, dx=0.01, gx=0.0, gy=-G, alpha=0.0, delta=0.0,
+                             hydrostatic_correction=False, surface_threshold=0.0)
+    solver = FluidSolver(params, state, 2, (-1.0, 1.0, -1.0, 4.0), np.zeros((0, 4)))
+    motion = FreeFallHeave(x0=0.0, y0=Y_EQ + 0.05, vy0=0.0, mass=MASS_BODY, g=G)
+    body = RigidBody(name="b", group=1, start=1, stop=2, local_x=np.zeros(1), local_y=np.zeros(1),
+                     vertices=np.array([[-0.1, 0.0], [0.1, 0.0], [0.0, 0.1]]), motion=motion, lowest_y_local=0.0)
+
+    def evaluate():                       # x'' = -w^2 (x - x_eq); body: F_y = M g - M w^2 (y - y_eq)
+        r = solver.rates
+        r.ax[0] = -OMEGA_FLUID ** 2 * (state.x[0] - X_EQ)
+        r.ay[0] = 0.0
+        r.drho[0] = 0.0
+        force_y = MASS_BODY * G - MASS_BODY * OMEGA_BODY ** 2 * (motion.now.y - Y_EQ)
+        r.group_accel[0, 1, 1] = -force_y / state.mass[0]      # group_forces = -sum_a m_a group_accel
+        solver.evaluations += 1
+
+    solver.evaluate = evaluate
+    loop = TimeLoop(solver=solver, end_time_s=end_s, cfl=0.25, fixed_dt_s=dt, sample_interval_s=end_s,
+                    bodies=[body])
+    loop.run()
+    t = loop.t_s                          # phase-space error: position and velocity / omega
+    fluid_error = math.hypot(state.x[0] - (X_EQ + 0.1 * math.cos(OMEGA_FLUID * t)),
+                             (state.vx[0] + 0.1 * OMEGA_FLUID * math.sin(OMEGA_FLUID * t)) / OMEGA_FLUID)
+    body_error = math.hypot(motion.now.y - (Y_EQ + 0.05 * math.cos(OMEGA_BODY * t)),
+                            (motion.now.vy + 0.05 * OMEGA_BODY * math.sin(OMEGA_BODY * t)) / OMEGA_BODY)
+    return fluid_error, body_error, loop.stats.steps
+
+
+def test_predictor_corrector_is_second_order_for_fluid_and_rigid_body_together():
+    errors = [oscillators(dt) for dt in (1 / 100, 1 / 200, 1 / 400)]
+    assert [e[2] for e in errors] == [80, 160, 320]
+    for k in (0, 1):
+        orders = [math.log2(errors[i][k] / errors[i + 1][k]) for i in range(2)]
+        assert all(1.9 < q < 2.1 for q in orders), orders
+    assert errors[-1][0] < 2e-3 * 0.1 and errors[-1][1] < 2e-3 * 0.05
