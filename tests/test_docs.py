@@ -9,3 +9,33 @@ def test_case_reference_in_docs_matches_the_schema():
                                capture_output=True, text=True, check=True).stdout
     assert (ROOT / "docs" / "case_reference.md").read_text() == generated, \
         "regenerate: .venv/bin/python scripts/case_reference.py > docs/case_reference.md"
+
+
+def _project_text_files():
+    for top in ("README.md", "VALIDATION.md", "BENCHMARKS.md", "Makefile", "pyproject.toml"):
+        yield ROOT / top
+    for folder in ("docs", "wcsph_spim", "scripts", "tests", ".ci"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.is_file() and path.suffix in (".md", ".py", ".yaml", ".csv", ".txt", "") and "__pycache__" not in path.parts:
+                yield path
+
+
+def test_the_repository_stands_alone_nothing_points_outside_it():
+    """Whoever clones the repository has only the repository: no file of the project may point to the
+    steering folder beside it."""
+    outside = "../" + "shared"          # split so that this file does not name it itself
+    offenders = [str(p.relative_to(ROOT)) for p in _project_text_files() if outside in p.read_text(errors="ignore")]
+    assert offenders == []
+
+
+def test_every_relative_link_in_the_docs_resolves():
+    import re
+
+    broken = []
+    for page in [ROOT / "README.md", ROOT / "VALIDATION.md", ROOT / "BENCHMARKS.md", *(ROOT / "docs").glob("*.md")]:
+        for target in re.findall(r"\]\(([^)#\s]+)", page.read_text()):
+            if "://" in target:
+                continue
+            if not (page.parent / target).exists():
+                broken.append(f"{page.name}: {target}")
+    assert broken == []

@@ -1,4 +1,4 @@
-"""The semi-analytical hydroelastic model against the values ../shared/HYDROELASTIC.md reproduces
+"""The semi-analytical hydroelastic model against the values docs/HYDROELASTIC.md reproduces
 (sections 7, 8 and 10) and against the digitized case-3 reference."""
 
 from __future__ import annotations

@@ -125,7 +125,7 @@ class Output(Strict):
 
 
 class Theory(Strict):
-    """The semi-analytical hydroelastic reference (../shared/HYDROELASTIC.md) set beside a run of an
+    """The semi-analytical hydroelastic reference (docs/HYDROELASTIC.md) set beside a run of an
     elastic wedge or panel, and the rigid-wedge theory beside a rigid wedge: `wcsph-spim theory` and
     every run's summary use these options."""
 

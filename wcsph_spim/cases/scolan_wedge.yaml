@@ -1,5 +1,5 @@
 # Case 3 of the paper: elastic aluminium wedge entering at a constant 30 m/s (Scolan 2004).
-# Set-up: ../shared/CASES.md, case 3. Reference: the semi-analytical solution (the paper's) and
+# Set-up: docs/CASES.md, case 3. Reference: the semi-analytical solution (the paper's) and
 # other methods' results, digitized (pressures in units of 1e7 Pa).
 name: scolan_wedge
 description: Elastic 10 deg aluminium wedge at 30 m/s (Scolan 2004); keel and chine pressures, mid-span deflection

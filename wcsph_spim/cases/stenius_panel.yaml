@@ -1,5 +1,5 @@
 # Case 2 of the paper: elastic glass-fibre panel, inclined 10 deg, entering at a constant 4 m/s
-# (Stenius, Rosen, Battley & Allen 2013). Set-up: ../shared/CASES.md, case 2 ([choice] items are
+# (Stenius, Rosen, Battley & Allen 2013). Set-up: docs/CASES.md, case 2 ([choice] items are
 # parameters here). No measured curve exists; the paper reports that the deflection at A rises
 # fast, then slower, peaks near 0.02 s and falls.
 name: stenius_panel

@@ -1,5 +1,5 @@
 # Case 1 of the paper: rigid 30 deg wedge in free fall (Zhao, Faltinsen & Aarsnes 1996).
-# Set-up: ../shared/CASES.md, case 1. Reference: measured force (0.20 m section, x5 per metre) and
+# Set-up: docs/CASES.md, case 1. Reference: measured force (0.20 m section, x5 per metre) and
 # drop velocity read by eye (+-250 N, +-0.05 m/s), and the generalized Wagner free-fall theory.
 name: zhao_wedge
 description: Rigid 30 deg wedge, 241 kg/m, free fall from 6.15 m/s (Zhao et al. 1996); force and velocity vs experiment

@@ -1,5 +1,5 @@
 """Semi-analytical hydroelastic reference: Wagner theory with dry beam modes for an elastic wedge or
-an inclined panel entering calm water at constant speed (../shared/HYDROELASTIC.md).
+an inclined panel entering calm water at constant speed (docs/HYDROELASTIC.md).
 
 modes (dry modes) -> operators (Wagner operators of the wetted interval) -> model (modal momentum
 equations, contact point, RK4) -> case_theory (the model that fits a case, in probe columns);

@@ -2,7 +2,7 @@
 
 - An elastic wedge (`wedge_plates` mesh) on a carrier moving straight down: the symmetric
   hydroelastic Wagner model; an elastic `plate` inclined to the water: the one-sided panel model
-  (../shared/HYDROELASTIC.md). Deflection probes on the solid give `<probe>_deflection_m` (sign
+  (docs/HYDROELASTIC.md). Deflection probes on the solid give `<probe>_deflection_m` (sign
   from the probe's direction), surface pressure probes `<probe>_pressure_Pa` in the chosen form
   (and all three forms as `<probe>_pressure_{outer,gw,composite}_Pa`).
 - A rigid wedge body (constant velocity or free fall): the generalized Wagner curves of

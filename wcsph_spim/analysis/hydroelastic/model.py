@@ -1,5 +1,5 @@
 """Modal momentum equations with the deflection-aware Wagner contact point
-(../shared/HYDROELASTIC.md sections 4-6).
+(docs/HYDROELASTIC.md sections 4-6).
 
 State (a, Pi) with Pi = (I + A(c)) a' - V B(c) (E17): a' = (I + A)^-1 (Pi + V B), Pi' = -K a; c(t)
 from the Wagner condition (E19 / E33) by Newton at every stage; classical RK4 at a fixed step.

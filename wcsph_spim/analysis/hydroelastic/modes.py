@@ -1,4 +1,4 @@
-"""Dry modes of a plate strip (../shared/HYDROELASTIC.md sections 2 and 6.1).
+"""Dry modes of a plate strip (docs/HYDROELASTIC.md sections 2 and 6.1).
 
 A strip of span L, thickness h, density rho_s and bending stiffness D per unit depth:
 - analytic clamped-clamped Euler-Bernoulli modes (E6), evaluated without the cosh - sigma sinh

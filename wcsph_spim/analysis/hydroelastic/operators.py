@@ -1,4 +1,4 @@
-"""Wagner operators of a deforming plate (../shared/HYDROELASTIC.md sections 3, 5 and 10).
+"""Wagner operators of a deforming plate (docs/HYDROELASTIC.md sections 3, 5 and 10).
 
 `SymmetricWedge`: the wetted interval |x| < c of a symmetric wedge, odd Chebyshev-U terms (E9-E22).
 `OneSidedPanel`: the interval 0 < x < c of a single inclined panel whose lower edge stays at x = 0,
