@@ -102,3 +102,105 @@ def test_a_run_that_blows_up_stops_with_exit_3_its_cause_and_a_last_frame(cases_
     with h5py.File(out / "fields.h5") as f:
         frames = sorted(k for k in f if k.startswith("frame"))
         assert f[frames[-1]].attrs["time_s"] == pytest.approx(summary["simulated_time_s"])
+
+
+def _tree(folder):
+    return {p.relative_to(folder): p.stat().st_mtime_ns for p in folder.rglob("*")} if folder.exists() else {}
+
+
+def test_a_second_run_into_the_same_folder_is_refused_naming_overwrite_and_resume(cases_dir, tmp_path):
+    out = tmp_path / "run"
+    args = ["run", str(cases_dir / "dam_break.yaml"), "--dx", "0.1", "--end-time", "0.02", "--out", str(out), "--quiet"]
+    assert runner.invoke(app, args).exit_code == 0
+    before = _tree(out)
+    again = runner.invoke(app, args)
+    text = " ".join(again.output.split())
+    assert again.exit_code == 2 and "--overwrite" in text and "--resume" in text
+    assert _tree(out) == before                                   # nothing touched
+    replaced = runner.invoke(app, args + ["--overwrite"])
+    assert replaced.exit_code == 0 and "replacing the earlier run" in " ".join(replaced.output.split())
+
+
+def test_an_oversized_case_is_refused_with_its_size_before_anything_is_allocated(cases_dir, tmp_path):
+    out = tmp_path / "huge"
+    result = runner.invoke(app, ["run", str(cases_dir / "scolan_wedge.yaml"), "--dx", "0.0002", "--out", str(out)])
+    text = " ".join(result.output.split())
+    assert result.exit_code == 2, result.output
+    assert "330,000,000 fluid" in text and "GiB" in text and "--allow-large" in text and "dx_m" in text
+    assert not out.exists()
+    shown = runner.invoke(app, ["validate", str(cases_dir / "scolan_wedge.yaml"), "--dx", "0.02"])
+    assert shown.exit_code == 0 and "size: about 33,000 fluid" in " ".join(shown.output.split())
+
+
+def test_the_particle_estimate_matches_the_scene_that_is_built(cases_dir):
+    from wcsph_spim.case.loader import load_case
+    from wcsph_spim.case.size import estimate_size
+    from wcsph_spim.scene import build_scene
+
+    for name, dx in (("dam_break", 0.05), ("zhao_wedge", 0.02), ("scolan_wedge", 0.04), ("stenius_panel", 0.02)):
+        loaded = load_case(cases_dir / f"{name}.yaml", [f"discretisation.dx_m={dx}"])
+        size, scene = estimate_size(loaded.case), build_scene(loaded.case, loaded.directory)
+        assert scene.initial.n_fluid <= size.fluid <= 1.02 * scene.initial.n_fluid, name   # bodies displace water
+        assert abs(size.dummy - scene.initial.n_dummy) <= 0.1 * scene.initial.n_dummy, name
+
+
+def test_plot_into_an_existing_folder_writes_inside_it(cases_dir, tmp_path):
+    out = tmp_path / "run"
+    assert runner.invoke(app, ["run", str(cases_dir / "dam_break.yaml"), "--dx", "0.1", "--end-time", "0.02",
+                               "--out", str(out), "--quiet"]).exit_code == 0
+    folder = tmp_path / "figures"
+    folder.mkdir()
+    result = runner.invoke(app, ["plot", str(out), "--out", str(folder)])
+    assert result.exit_code == 0, result.output
+    assert (folder / "probes.png").is_file() and not (tmp_path / "figures.png").exists()
+
+
+def test_a_run_that_ends_before_a_reference_says_so_instead_of_nan(cases_dir, tmp_path):
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["run", str(cases_dir / "dam_break.yaml"), "--dx", "0.1", "--end-time", "0.02",
+                                 "--out", str(out), "--quiet"])
+    text = " ".join(result.output.split())
+    assert result.exit_code == 0 and "nan" not in text and "before the reference's window" in text
+    error = json.loads((out / "summary.json").read_text())["errors"][0]
+    assert error["relative_l2"] is None and "before the reference's window" in error["note"]
+
+
+def test_time_axis_says_first_contact_only_for_a_water_entry(cases_dir, tmp_path):
+    from wcsph_spim.analysis.plots import time_axis_label
+
+    for name, label in (("dam_break", "time [ms]"), ("zhao_wedge", "time from first contact [ms]"),
+                        ("clamped_plate_vibration", "time [ms]")):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "case.yaml").write_text((cases_dir / f"{name}.yaml").read_text())
+        assert time_axis_label(folder) == label
+
+
+def test_a_shipped_case_runs_by_name_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["validate", "hydrostatic_tank", "--dx", "0.1"])
+    assert result.exit_code == 0 and "name: hydrostatic_tank" in result.output
+    missing = runner.invoke(app, ["validate", "no_such_case"])
+    assert missing.exit_code == 2 and "scolan_wedge" in missing.output
+
+
+def test_convergence_takes_an_end_time(cases_dir, tmp_path):
+    result = runner.invoke(app, ["convergence", str(cases_dir / "hydrostatic_tank.yaml"), "--dx", "0.1",
+                                 "--end-time", "0.01", "--out", str(tmp_path / "sweep")])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(next((tmp_path / "sweep").glob("dx*/summary.json")).read_text())
+    assert summary["simulated_time_s"] == pytest.approx(0.01)
+
+
+def test_a_wheel_carries_the_cases_and_the_reference_data_they_name(tmp_path):
+    import zipfile
+
+    from tests.conftest import ROOT
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
+                    str(tmp_path), str(ROOT)], check=True, capture_output=True)
+    names = zipfile.ZipFile(next(tmp_path.glob("*.whl"))).namelist()
+    cases = {n for n in names if n.startswith("wcsph_spim/cases/") and n.endswith(".yaml")}
+    assert len(cases) == len(list((ROOT / "cases").glob("*.yaml")))
+    for case in (ROOT / "cases").glob("*.yaml"):
+        for ref in yaml.safe_load(case.read_text()).get("references") or []:
+            assert "wcsph_spim/reference/" + ref["file"].split("/")[-1] in names, (case.name, ref["file"])
