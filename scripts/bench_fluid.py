@@ -1,10 +1,11 @@
 """Fluid-step throughput: the dam break at about 40,000 fluid particles, fixed number of steps.
 
-    .venv/bin/python scripts/bench_fluid.py [--dx 0.007] [--steps 200] [--breakdown]
+    .venv/bin/python scripts/bench_fluid.py [--dx 0.007] [--steps 200] [--breakdown] [--evaluate]
 
 Compiles (or loads the numba cache) and takes a few warm-up steps first, then times `--steps`
 predictor-corrector steps and prints particle-steps per second (fluid particles x steps / s) and
-particle-RHS-evaluations per second. `--breakdown` also times each kernel of one evaluation.
+particle-RHS-evaluations per second. `--breakdown` also times each kernel of one evaluation;
+`--evaluate` the best of 5 x 40 whole rate evaluations (the least noisy figure on a shared machine).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ def main() -> None:
     ap.add_argument("--dx", type=float, default=0.007, help="particle spacing [m]")
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--breakdown", action="store_true")
+    ap.add_argument("--evaluate", action="store_true", help="best of 5 x 40 whole rate evaluations")
     args = ap.parse_args()
 
     loaded = load_case(ROOT / "cases" / "dam_break.yaml", [f"discretisation.dx_m={args.dx}"])
@@ -67,6 +69,10 @@ def main() -> None:
     print(f"particle-steps per second: {nf * args.steps / wall:.4g}")
     print(f"particle-RHS-evaluations per second: {2 * nf * args.steps / wall:.4g}")
 
+    if args.evaluate:
+        best = min(min(_timed(solver.evaluate) for _ in range(40)) for _ in range(5))
+        print(f"one rate evaluation, best of 5 x 40: {1e3 * best:.3f} ms")
+
     if args.breakdown:
         s, r, p = solver.state, solver.rates, solver.params
         g = solver.grid
@@ -90,6 +96,12 @@ def main() -> None:
             for _ in range(reps):
                 fn()
             print(f"  {name:16s} {1e3 * (time.perf_counter() - start) / reps:.3f} ms")
+
+
+def _timed(fn) -> float:
+    start = time.perf_counter()
+    fn()
+    return time.perf_counter() - start
 
 
 if __name__ == "__main__":
