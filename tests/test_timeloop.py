@@ -1,5 +1,6 @@
-"""The time loop's integrator: second order in dt on a smooth problem, for the fluid particles and a
-free-falling rigid body stepped together (Monaghan 1989 predictor-corrector, NUMERICS.md section 1).
+"""The time loop's integrators: second order in dt on a smooth problem, for the fluid particles and a
+free-falling rigid body stepped together (NUMERICS.md section 1; integrators.py), and the rate
+evaluations each takes a step.
 
 The rates are those of two harmonic oscillators in place of the SPH equations (the fluid solver's
 `evaluate` is replaced): the loop's own stages, sample hitting and body coupling are what is tested."""
@@ -7,11 +8,13 @@ The rates are those of two harmonic oscillators in place of the SPH equations (t
 import math
 
 import numpy as np
+import pytest
 
 from wcsph_spim.bodies.motion import FreeFallHeave
 from wcsph_spim.bodies.rigid import RigidBody
 from wcsph_spim.core import FluidParameters
 from wcsph_spim.fluid.solver import FluidSolver
+from wcsph_spim.integrators import INTEGRATORS
 from wcsph_spim.state import ParticleState
 from wcsph_spim.timeloop import TimeLoop
 
@@ -19,7 +22,7 @@ OMEGA_FLUID, OMEGA_BODY, G, MASS_BODY = 2.0 * math.pi, 3.0, 9.81, 50.0
 X_EQ, Y_EQ = 0.5, 2.0
 
 
-def oscillators(dt: float, end_s: float = 0.8):
+def oscillators(dt: float, integrator: str, end_s: float = 0.8):
     state = ParticleState(x=np.array([X_EQ + 0.1, 0.0]), y=np.array([0.5, Y_EQ]), vx=np.zeros(2), vy=np.zeros(2),
                           rho=np.full(2, 1000.0), p=np.zeros(2), mass=np.array([1.0, 1.0]),
                           group=np.array([-1, 1], np.int32), n_fluid=1)
@@ -41,20 +44,31 @@ def oscillators(dt: float, end_s: float = 0.8):
 
     solver.evaluate = evaluate
     loop = TimeLoop(solver=solver, end_time_s=end_s, cfl=0.25, fixed_dt_s=dt, sample_interval_s=end_s,
-                    bodies=[body])
+                    bodies=[body], integrator=INTEGRATORS[integrator]())
     loop.run()
     t = loop.t_s                          # phase-space error: position and velocity / omega
     fluid_error = math.hypot(state.x[0] - (X_EQ + 0.1 * math.cos(OMEGA_FLUID * t)),
                              (state.vx[0] + 0.1 * OMEGA_FLUID * math.sin(OMEGA_FLUID * t)) / OMEGA_FLUID)
     body_error = math.hypot(motion.now.y - (Y_EQ + 0.05 * math.cos(OMEGA_BODY * t)),
                             (motion.now.vy + 0.05 * OMEGA_BODY * math.sin(OMEGA_BODY * t)) / OMEGA_BODY)
-    return fluid_error, body_error, loop.stats.steps
+    return fluid_error, body_error, loop.stats.steps, solver.evaluations
 
 
-def test_predictor_corrector_is_second_order_for_fluid_and_rigid_body_together():
-    errors = [oscillators(dt) for dt in (1 / 100, 1 / 200, 1 / 400)]
+@pytest.mark.parametrize("integrator", sorted(INTEGRATORS))
+def test_each_integrator_is_second_order_for_fluid_and_rigid_body_together(integrator):
+    errors = [oscillators(dt, integrator) for dt in (1 / 100, 1 / 200, 1 / 400)]
     assert [e[2] for e in errors] == [80, 160, 320]
     for k in (0, 1):
         orders = [math.log2(errors[i][k] / errors[i + 1][k]) for i in range(2)]
         assert all(1.9 < q < 2.1 for q in orders), orders
     assert errors[-1][0] < 2e-3 * 0.1 and errors[-1][1] < 2e-3 * 0.05
+
+
+@pytest.mark.parametrize("integrator", sorted(INTEGRATORS))
+def test_rate_evaluations_per_step(integrator):
+    """PEC evaluates once a step, after the run's first evaluation; Monaghan's twice a step, except
+    where the evaluation of a sample (or the start) serves as the next step's first: here the start,
+    and the one sample, at the end, costs one more."""
+    _, _, steps, evaluations = oscillators(1 / 100, integrator)
+    expected = 1 + steps if integrator == "predict_evaluate_correct" else 2 * steps + 1
+    assert evaluations == expected

@@ -24,6 +24,7 @@ from .analysis.reference import Curve, compare, load_curve
 from .case.loader import CaseError, LoadedCase, resolved_yaml
 from .core import SimulationError
 from .fluid.solver import FluidSolver
+from .integrators import INTEGRATORS
 from .io.atomic import write_text_atomic
 from .io.checkpoint import FILE as CHECKPOINT_FILE
 from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint
@@ -228,7 +229,8 @@ def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Pat
                     observers=outputs.observers, bodies=scene.bodies, solids=scene.solids, elastic=scene.elastic,
                     reorder_interval_steps=case.time.reorder_interval_steps, progress=progress,
                     track_impulse=any(p.kind == "impulse" for p in case.probes),
-                    checkpoint_interval_steps=case.output.checkpoint_interval_steps)
+                    checkpoint_interval_steps=case.output.checkpoint_interval_steps,
+                    integrator=INTEGRATORS[case.time.integrator]())
     meta = {"case": _comparable(case), "case_file": str(loaded.path), "overrides": list(loaded.overrides)}
     loop.checkpoint = lambda lp: write_checkpoint(out_dir, lp, {**meta, "t_s": lp.t_s, "step": lp.step})
     return loop
@@ -308,6 +310,7 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
         "wall_time_s": stats.wall_time_s,
         "simulated_time_s": stats.t_s,
         "steps": stats.steps,
+        "integrator": case.time.integrator,
         "rhs_evaluations": solver.evaluations if solver is not None else 0,
         "dt_min_s": stats.dt_min_s if stats.steps else None,
         "dt_max_s": stats.dt_max_s if stats.steps else None,

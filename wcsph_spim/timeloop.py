@@ -1,11 +1,11 @@
 """The one time loop every case runs through.
 
-Each step: evaluate the fluid rates at t_n, pick dt (CFL and force criteria, or the case's fixed
-dt; without fluid, the solids' stable step), reduced so that sample times are hit exactly;
-fluid predictor to t_n + dt/2 with the rigid bodies, evaluate, final update to t_n + dt; then each
-elastic solid advances over dt (sub-cycled at its own stable step). Observers are called at every
-sample time; guards stop the run with a named cause. A scene without fluid, bodies or solids simply
-has none of those parts.
+Each step: the integrator prepares the rates dt is chosen from; dt from the CFL and force criteria
+(or the case's fixed dt; without fluid, the solids' stable step), reduced so that sample times are
+hit exactly; the integrator takes the step (integrators.py: fluid, rigid bodies, coupled and lone
+solids); guards stop the run with a named cause. At every sample time the integrator brings what
+probes read up to the sampled state, then the observers sample. A scene without fluid, bodies or
+solids simply has none of those parts.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import numpy as np
 
 from .core import SimulationError
 from .fluid.solver import FluidSolver
+from .integrators import PredictEvaluateCorrect, Systems
 
 
 class Observer(Protocol):
@@ -58,16 +59,20 @@ class TimeLoop:
     track_impulse: bool = False     # accumulate group_impulse (only when a probe asks for it)
     checkpoint_interval_steps: int | None = None
     checkpoint: Callable[["TimeLoop"], None] | None = None   # writes the state (io/checkpoint.py)
+    integrator: object = field(default_factory=PredictEvaluateCorrect)   # integrators.py
 
     def __post_init__(self) -> None:
-        groups = self.solver.rates.group_accel.shape[1] if self.solver is not None else 0
-        self.group_impulse = np.zeros((groups, 2))
-        self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
+        self.systems = Systems(fluid=self.solver, bodies=self.bodies, elastic=self.elastic, solids=self.solids,
+                               track_impulse=self.track_impulse)
         self.step = 0                 # the loop's own position: part of a checkpoint
         self.n_samples = 0
         self.next_sample = self.sample_interval_s
-        self.rates_current = False    # fluid rates (and cell list) belong to the present state
         self.stop_requested = False   # set by a signal handler: checkpoint, then stop
+
+    @property
+    def group_impulse(self) -> np.ndarray:
+        """(groups, 2) impulse of the fluid on each dummy group [N s/m], as the updates applied it."""
+        return self.systems.group_impulse
 
     def _all_solids(self):
         return list(self.solids) + [e.body for e in self.elastic]
@@ -120,38 +125,6 @@ class TimeLoop:
                                       f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
 
     # -- stepping --------------------------------------------------------------------------
-    def _advance_bodies(self, t_n: float, dt: float, forces) -> None:
-        for body in self.bodies:
-            body.motion.advance(t_n, dt, forces[body.group])
-            body.place(self.solver.state)
-
-    def _fluid_step(self, t_n: float, dt: float, forces) -> None:
-        """Monaghan (1989) predictor-corrector of the fluid, with the rigid bodies at each stage."""
-        solver = self.solver
-        solver.save_level_n()
-        for body in self.bodies:
-            body.motion.save_level_n()
-        solver.update_from_level_n(0.5 * dt)      # predictor: phi^n + dt/2 F(phi^n)
-        self._advance_bodies(t_n, 0.5 * dt, forces)
-        solver.evaluate()                         # F(phi^{n+1/2})
-        if self.bodies or self.track_impulse or self.elastic:
-            forces = solver.group_forces()
-        if self.track_impulse:
-            self.group_impulse += dt * forces     # what the update below applies, exactly
-        for e in self.elastic:
-            e.take_fluid_load(solver, forces, dt)
-        solver.update_from_level_n(dt)            # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
-        self._advance_bodies(t_n, dt, forces)
-
-    def _solid_step(self, t_n: float, dt: float) -> None:
-        for body, load in zip(self.solids, self._solid_loads):
-            body.external_forces(t_n, load)
-            substeps = body.solver.advance(dt, load)
-            self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
-        for e in self.elastic:                    # coupling.py: the half-step fluid load, held over dt
-            substeps = e.advance(t_n, dt, self.solver.state)
-            self.stats.max_solid_substeps = max(self.stats.max_solid_substeps, substeps)
-
     def _stable_dt(self) -> float:
         if self.fixed_dt_s is not None:
             return self.fixed_dt_s
@@ -175,8 +148,7 @@ class TimeLoop:
             if not resume:
                 if solver is not None:
                     solver.sort_fluid_by_cell()
-                    solver.evaluate()
-                    self.rates_current = True
+                    self.systems.evaluate()
                 self._sample()
                 self.next_sample = self.sample_interval_s
             while stats.t_s < self.end_time_s - eps:
@@ -210,14 +182,9 @@ class TimeLoop:
 
     def _one_step(self, eps: float) -> None:
         solver, stats = self.solver, self.stats
-        forces = None
-        if solver is not None:
-            if self.step % self.reorder_interval_steps == 0 and self.step > 0:
-                solver.sort_fluid_by_cell()
-                self.rates_current = False
-            if not self.rates_current:
-                solver.evaluate()
-            forces = solver.group_forces() if self.bodies else None
+        if solver is not None and self.step % self.reorder_interval_steps == 0 and self.step > 0:
+            solver.sort_fluid_by_cell()           # the rates are permuted with the particles
+        self.integrator.prepare(self.systems)
         dt = self._stable_dt()
         if not dt > self.dt_floor_s:
             raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
@@ -225,11 +192,8 @@ class TimeLoop:
         # reach the next sample (or the end) in equal steps no longer than dt
         remaining = min(self.next_sample, self.end_time_s) - stats.t_s
         dt = remaining / math.ceil(remaining / dt - 1e-9)
-        t_n = stats.t_s
-        if solver is not None:
-            self._fluid_step(t_n, dt, forces)
-            self.rates_current = False
-        self._solid_step(t_n, dt)
+        self.integrator.step(self.systems, stats.t_s, dt)
+        stats.max_solid_substeps = self.systems.max_solid_substeps
         stats.t_s += dt
         self.step += 1
         stats.steps = self.step
@@ -240,9 +204,7 @@ class TimeLoop:
             self.n_samples += 1
             if abs(stats.t_s - self.next_sample) <= eps:
                 stats.t_s = self.next_sample   # remove round-off so samples fall on the grid
-            if solver is not None:
-                solver.evaluate()         # probes read pressures and the cell list of this state
-                self.rates_current = True
+            self.integrator.at_sample(self.systems)   # probes read pressures and the cell list of this state
             self._check_at_sample(self.step)
             self._sample()
             self.next_sample = (self.n_samples + 1) * self.sample_interval_s

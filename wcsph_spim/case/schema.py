@@ -113,6 +113,9 @@ class TimeControl(Strict):
     reorder_interval_steps: int = Field(
         25, description="steps between cell-order sorts of the fluid particles (memory locality) [-]",
         ge=1, le=100000)
+    integrator: Literal["predict_evaluate_correct", "predictor_corrector"] = Field(
+        "predict_evaluate_correct", description="time integrator: 'predict_evaluate_correct' (PySPH's PEC, one "
+        "rate evaluation a step) or 'predictor_corrector' (Monaghan 1989, the paper's, two a step); both second order")
 
 
 class Output(Strict):

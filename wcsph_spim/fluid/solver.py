@@ -29,8 +29,8 @@ class FluidSolver:
         self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
 
     # -- one rate evaluation: three gather passes ------------------------------------------
-    def evaluate(self) -> None:
-        s, r, p = self.state, self.rates, self.params
+    def _build_cell_list(self) -> None:
+        s = self.state
         outside = self.grid.build(s.x, s.y)
         if outside:
             first = int(np.flatnonzero(self.grid.cell_of < 0)[0])
@@ -42,17 +42,30 @@ class FluidSolver:
                 "particle_left_domain",
                 f"{outside} particle(s) left the domain; first: {kind} particle {first} at "
                 f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
-        grid = self.grid.args()
+
+    def _pressures(self) -> None:
+        """Equation of state and free surface of the fluid, then the dummies' Adami pressure."""
+        s, r, p = self.state, self.rates, self.params
+        eq.fluid_pressure(s.n_fluid, s.rho, r.kernel_sum, p.c0, p.rho0, p.surface_threshold, s.p, r.free_surface)
+        eq.dummy_pressure(s.n_fluid, s.x, s.y, s.rho, s.p, p.h, p.c0, p.rho0, p.gx, p.gy,
+                          s.dummy_ax, s.dummy_ay, *self.grid.args())
+
+    def evaluate(self) -> None:
+        s, r, p = self.state, self.rates, self.params
+        self._build_cell_list()
         for _ in range(1 if self._kernel_sum_ready else 2):   # first call: rates once for kernel sums
-            eq.fluid_pressure(s.n_fluid, s.rho, r.kernel_sum, p.c0, p.rho0, p.surface_threshold,
-                              s.p, r.free_surface)
-            eq.dummy_pressure(s.n_fluid, s.x, s.y, s.rho, s.p, p.h, p.c0, p.rho0, p.gx, p.gy,
-                              s.dummy_ax, s.dummy_ay, *grid)
+            self._pressures()
             eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, p.h, p.c0, p.rho0,
-                           p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy, *grid,
+                           p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy, *self.grid.args(),
                            r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, self._neighbour_pack)
             self._kernel_sum_ready = True
         self.evaluations += 1
+
+    def refresh_pressures(self) -> None:
+        """The cell list and the pressures of the present state, without the rates: what probes and
+        the penetration checks read at a sample (the free-surface flags from the last kernel sums)."""
+        self._build_cell_list()
+        self._pressures()
 
     def extremes(self) -> tuple[float, float, float, float, int]:
         """(max |v|, max |a|, max |rho-rho0|/rho0 off the free surface, the same for all, first bad)."""
@@ -86,12 +99,17 @@ class FluidSolver:
         return -np.einsum("a,agk->gk", self.state.mass[:nf], self.rates.group_accel)
 
     def sort_fluid_by_cell(self) -> None:
-        """Cell-order the fluid particles so neighbours sit close in memory."""
-        s = self.state
-        self.grid.build(s.x, s.y)
-        order = np.argsort(self.grid.cell_of[: s.n_fluid], kind="stable")
+        """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
+        evaluation move with their particles (an integrator may reuse them), and the cell list is
+        rebuilt for the new order. The order is the cell list's own (a stable counting sort)."""
+        s, r = self.state, self.rates
+        self._build_cell_list()
+        nf = s.n_fluid
+        order = self.grid.sorted_index[self.grid.sorted_index < nf]
         s.permute_fluid(order)
-        self.rates.kernel_sum[:] = self.rates.kernel_sum[order]
+        for arr in (r.ax, r.ay, r.drho, r.kernel_sum, r.free_surface, r.group_accel):
+            arr[:] = arr[order]
+        self._build_cell_list()
 
     def penetrations(self) -> tuple[int, int]:
         s = self.state

@@ -29,12 +29,13 @@ VERSION = 1
 
 # the state that matters, per kind of object; everything else is rebuilt from the case or
 # recomputed by the next step (the level-n copy, the neighbour pack, the cell list)
-LOOP_FIELDS = ("step", "n_samples", "next_sample", "rates_current", "group_impulse")
+LOOP_FIELDS = ("step", "n_samples", "next_sample")
+SYSTEMS_FIELDS = ("rates_current", "group_impulse", "max_solid_substeps")
 STATS_FIELDS = ("steps", "dt_min_s", "dt_max_s", "max_density_deviation", "max_density_deviation_all",
                 "max_penetrations", "min_jacobian", "max_solid_substeps", "wall_time_s", "t_s")
 FLUID_FIELDS = ("evaluations", "_kernel_sum_ready")
 PARTICLE_FIELDS = ("x", "y", "vx", "vy", "rho", "p", "mass", "group", "dummy_ax", "dummy_ay")
-RATE_FIELDS = ("ax", "ay", "drho", "kernel_sum", "free_surface", "group_accel")   # reused when rates_current
+RATE_FIELDS = ("ax", "ay", "drho", "kernel_sum", "free_surface", "group_accel")   # an integrator may reuse them
 MOTION_FIELDS = ("now",)                       # a body's kinematics; free fall also its level n
 FREE_FALL_FIELDS = ("now", "_n")
 SOLID_FIELDS = ("u", "v", "f_int", "t", "_started", "substeps_last", "external_work", "support_work",
@@ -51,7 +52,7 @@ class CheckpointError(CaseError):
 
 def checkpointed(loop) -> list[tuple[str, object, tuple[str, ...]]]:
     """(stable name, object, its fields) of everything whose state makes up the run."""
-    out = [("loop", loop, LOOP_FIELDS), ("stats", loop.stats, STATS_FIELDS)]
+    out = [("loop", loop, LOOP_FIELDS), ("systems", loop.systems, SYSTEMS_FIELDS), ("stats", loop.stats, STATS_FIELDS)]
     if loop.solver is not None:
         s = loop.solver
         out += [("fluid", s, FLUID_FIELDS), ("particles", s.state, PARTICLE_FIELDS), ("rates", s.rates, RATE_FIELDS)]

@@ -1,0 +1,126 @@
+"""Time integrators: the one home of the stepping (NUMERICS.md section 1, "Integration").
+
+Every system of a scene offers the same few stage operations through `Systems`:
+- `save()`: keep the state at t_n (fluid positions, velocities, densities; each body's kinematics);
+- `stage(t_n, h, forces)`: phi = phi^n + h F for the fluid (with the rates last evaluated) and for
+  each rigid body (with the fluid's force on it);
+- `evaluate()`: the fluid's rates at the present state, and the fluid's force on every dummy group;
+- `accept(dt, forces)`: the rates of the evaluation that moves the fluid over [t_n, t_n + dt] also
+  load what is coupled to it: the impulse bookkeeping (exactly what the update applies) and the
+  elastic solids' nodal loads (coupling.py);
+- `advance_solids(t_n, dt)`: the solids over the step, sub-cycled at their own stable step.
+
+An integrator calls them in its order; the time loop only asks it for a step. Both integrators are
+second order (tests/test_timeloop.py) and differ in one thing, the rates of the predictor:
+
+- `PredictorCorrector` (Monaghan 1989, the paper's): F(phi^n) evaluated afresh, two evaluations a
+  step: phi^{n+1/2} = phi^n + dt/2 F(phi^n), phi^{n+1} = phi^n + dt F(phi^{n+1/2}).
+- `PredictEvaluateCorrect` (PySPH's `PECIntegrator`): the predictor reuses the rates of the previous
+  step's midpoint evaluation, so one evaluation a step; the midpoint state is then off by O(dt^2),
+  which keeps the step second order. At a probe sample it refreshes only what probes read of the
+  state (cell list, pressures), not the rates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Systems:
+    """The fluid, its rigid bodies, the elastic solids coupled to it and the solids alone."""
+
+    fluid: object | None                               # FluidSolver
+    bodies: list = field(default_factory=list)         # RigidBody
+    elastic: list = field(default_factory=list)        # ElasticBody (coupling.py)
+    solids: list = field(default_factory=list)         # SolidBody without fluid
+    track_impulse: bool = False                        # accumulate group_impulse (an impulse probe asks)
+    max_solid_substeps: int = 0
+
+    def __post_init__(self) -> None:
+        groups = self.fluid.rates.group_accel.shape[1] if self.fluid is not None else 0
+        self.group_impulse = np.zeros((groups, 2))
+        self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
+        self._needs_forces = bool(self.bodies or self.elastic or self.track_impulse)
+        self.rates_current = False     # the fluid's rates (and cell list) belong to the present state
+
+    def forces(self) -> np.ndarray | None:
+        """The fluid's force on each dummy group, from the last evaluation (None if nothing needs it)."""
+        return self.fluid.group_forces() if self.fluid is not None and self._needs_forces else None
+
+    def save(self) -> None:
+        self.fluid.save_level_n()
+        for body in self.bodies:
+            body.motion.save_level_n()
+
+    def stage(self, t_n: float, h: float, forces) -> None:
+        self.fluid.update_from_level_n(h)
+        for body in self.bodies:
+            body.motion.advance(t_n, h, forces[body.group])
+            body.place(self.fluid.state)
+        self.rates_current = False
+
+    def evaluate(self):
+        self.fluid.evaluate()
+        self.rates_current = True
+        return self.forces()
+
+    def accept(self, dt: float, forces) -> None:
+        if self.track_impulse:
+            self.group_impulse += dt * forces
+        for e in self.elastic:
+            e.take_fluid_load(self.fluid, forces, dt)
+
+    def advance_solids(self, t_n: float, dt: float) -> None:
+        for body, load in zip(self.solids, self._solid_loads):
+            body.external_forces(t_n, load)
+            self.max_solid_substeps = max(self.max_solid_substeps, body.solver.advance(dt, load))
+        for e in self.elastic:
+            self.max_solid_substeps = max(self.max_solid_substeps, e.advance(t_n, dt, self.fluid.state))
+
+
+class PredictorCorrector:
+    """Monaghan (1989): the predictor with F(phi^n), evaluated at the start of every step (reused when
+    a probe sample has just evaluated the same state); two evaluations a step."""
+
+    name = "predictor_corrector"
+
+    def prepare(self, systems: Systems) -> None:
+        """Rates for choosing dt and for the predictor: those of phi^n."""
+        if systems.fluid is not None and not systems.rates_current:
+            systems.evaluate()
+
+    def step(self, systems: Systems, t_n: float, dt: float) -> None:
+        if systems.fluid is not None:
+            forces = systems.forces()
+            systems.save()
+            systems.stage(t_n, 0.5 * dt, forces)       # predictor: phi^n + dt/2 F
+            forces = systems.evaluate()               # F(phi^{n+1/2})
+            systems.accept(dt, forces)
+            systems.stage(t_n, dt, forces)             # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
+        systems.advance_solids(t_n, dt)
+
+    def at_sample(self, systems: Systems) -> None:
+        """Probes read pressures and the cell list of the sampled state: a full evaluation, which the
+        next step then uses as its F(phi^n)."""
+        if systems.fluid is not None:
+            systems.evaluate()
+
+
+class PredictEvaluateCorrect(PredictorCorrector):
+    """PySPH's PEC: the predictor reuses the rates of the last (midpoint) evaluation; one evaluation
+    a step. Force probes read the force of that evaluation, the one the step applied."""
+
+    name = "predict_evaluate_correct"
+
+    def prepare(self, systems: Systems) -> None:
+        """The last evaluation's rates serve (the run's first step has the initial evaluation's)."""
+
+    def at_sample(self, systems: Systems) -> None:
+        if systems.fluid is not None:
+            systems.fluid.refresh_pressures()
+
+
+INTEGRATORS = {cls.name: cls for cls in (PredictorCorrector, PredictEvaluateCorrect)}
