@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from tests.conftest import bar_not_met
 from wcsph_spim.analysis.reference import load_curve
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
@@ -12,13 +13,20 @@ G = 9.81
 RHO0 = 1000.0
 
 
-@pytest.fixture(scope="module")
-def hydrostatic_run(tmp_path_factory):
+PEC_SETTLING = bar_not_met(
+    "with predict_evaluate_correct the start lattice's rearrangement (peak 0.074 J/m near 2.2 s) has decayed "
+    "to 3.1 % of its peak at 5 s (0.75 % with the predictor-corrector; 3.3 / 0.85 % with PEC at CFL 0.1 / "
+    "0.05): the settling of this event is dt-sensitive and PEC damps it more slowly (VALIDATION.md, integrators)")
+
+
+@pytest.fixture(scope="module", params=["predict_evaluate_correct", "predictor_corrector"])
+def hydrostatic_run(request, tmp_path_factory):
     from tests.conftest import CASES
 
     dx = 0.05
     loaded = load_case(CASES / "hydrostatic_tank.yaml",
-                       [f"discretisation.dx_m={dx}", "probes.0.y_m=0.05", "output.field_interval_s=null"])
+                       [f"discretisation.dx_m={dx}", "probes.0.y_m=0.05", "output.field_interval_s=null",
+                        f"time.integrator={request.param}"])
     result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
     return loaded, result, read_probe_csv(result.out_dir / "probes.csv")
 
@@ -36,8 +44,10 @@ def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run):
         assert measured == pytest.approx(expected, rel=0.02), probe.name
 
 
-def test_hydrostatic_column_comes_to_rest_without_penetration(hydrostatic_run):
-    _, result, history = hydrostatic_run
+def test_hydrostatic_column_comes_to_rest_without_penetration(hydrostatic_run, request):
+    loaded, result, history = hydrostatic_run
+    if loaded.case.time.integrator == "predict_evaluate_correct":
+        request.node.add_marker(PEC_SETTLING)
     energy = history["fluid_kinetic_energy_J_per_m"]
     # the square start lattice rearranges once (peak near t = 2 s); viscosity then damps it
     t = history["time_s"]

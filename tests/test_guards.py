@@ -17,12 +17,16 @@ TANK = ["discretisation.dx_m=0.1", "time.end_time_s=0.2", "output.field_interval
 
 
 def run_with_fault(tmp_path, monkeypatch, fault, after_evaluations: int = 6, overrides=TANK):
-    """Run the hydrostatic tank; after some evaluations, `fault(solver)` breaks the state."""
+    """Run the hydrostatic tank; after some evaluations, `fault(solver)` breaks the state. The
+    broken state is also made the step's level n, so that the integrator's final update (from level
+    n, when the evaluation is a midpoint one) keeps it."""
     original = FluidSolver.evaluate
 
     def evaluate(self):
         if self.evaluations == after_evaluations:
             fault(self)
+            for name, saved in self._saved.items():
+                saved[:] = getattr(self.state, name)[: self.state.n_fluid]
         original(self)
 
     monkeypatch.setattr(FluidSolver, "evaluate", evaluate)
@@ -54,15 +58,24 @@ def test_particle_leaving_the_domain_stops_the_run(tmp_path, monkeypatch):
 
 def test_wall_penetration_stops_the_run_at_the_next_sample(tmp_path, monkeypatch):
     def fault(solver):
-        solver.state.y[7] = -0.05          # below the tank bottom, inside the wall dummies
+        solver.state.y[7] = -0.12          # below the tank bottom, past the first layer of wall dummies
         solver.state.vy[7] = 0.0
-    assert_stopped(run_with_fault(tmp_path, monkeypatch, fault), "wall_penetration", ("a tank wall",))
+    sampled_often = TANK + ["output.probe_interval_s=0.0025"]   # before the wall pushes it back out
+    assert_stopped(run_with_fault(tmp_path, monkeypatch, fault, overrides=sampled_often), "wall_penetration",
+                   ("a tank wall",))
 
 
 def test_collapsing_time_step_stops_the_run(tmp_path, monkeypatch):
-    def fault(solver):
-        solver.state.vx[2] = 1e14           # dt = CFL h / (c0 + v) falls below the 1e-12 s floor
-    assert_stopped(run_with_fault(tmp_path, monkeypatch, fault), "dt_collapse", ("floor",))
+    original = FluidSolver.stable_dt
+    calls = {"n": 0}
+
+    def stable_dt(self, cfl, extra_speed=0.0):      # e.g. a particle at 1e14 m/s: CFL h / (c0 + v)
+        calls["n"] += 1
+        return 1e-13 if calls["n"] > 5 else original(self, cfl, extra_speed)
+
+    monkeypatch.setattr(FluidSolver, "stable_dt", stable_dt)
+    result = run_case(load_case(CASES / "hydrostatic_tank.yaml", TANK), tmp_path / "run")
+    assert_stopped(result, "dt_collapse", ("floor",))
 
 
 def test_density_deviation_stops_the_run(tmp_path, monkeypatch):

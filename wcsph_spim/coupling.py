@@ -101,7 +101,7 @@ def count_inside_triangles(n_fluid, x, y, nodes_x, nodes_y, triangles, x0, y0, i
 
 @njit(cache=True, parallel=True)
 def node_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
-                      ncx, ncy, cell_of, cell_start, sorted_index, out):
+                      reach, ncx, ncy, cell_of, cell_start, sorted_index, out):
     """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
     the pressure and viscous pair terms of `fluid_rates` (the same `pair_momentum_coeff`), gathered
     on the dummy side, so their sum is minus the group's part of sum_a m_a dv_a/dt."""
@@ -115,25 +115,26 @@ def node_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, a
         fy = 0.0
         c = cell_of[w]
         if c >= 0:
-            y_lo, y_hi, x_lo, x_hi = particle_cells(c, ncx, ncy)
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
             for yy in range(y_lo, y_hi):
-                for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
-                    a = sorted_index[k]
-                    if a >= n_fluid:
-                        continue
-                    dx = x[a] - x[w]
-                    dy = y[a] - y[w]
-                    r2 = dx * dx + dy * dy
-                    if r2 >= r2max or r2 == 0.0:
-                        continue
-                    t = 1.0 - 0.5 * np.sqrt(r2) * inv_h
-                    coeff = pair_momentum_coeff(p[a] / (rho[a] * rho[a]), p[w] / (rho[w] * rho[w]),
-                                                (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy, rho[a] + rho[w],
-                                                1.0 / (r2 + eps), viscosity)
-                    # force on a from w: -m_a m_w coeff grad_a W_aw; on w: its negative
-                    s = mass[a] * mass[w] * coeff * grad_norm * t * t * t
-                    fx += s * dx
-                    fy += s * dy
+                for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
+                    for k in range(cell_start[cc], cell_start[cc + 1]):
+                        a = sorted_index[k]
+                        if a >= n_fluid:
+                            break            # a cell lists its fluid first: only dummies follow
+                        dx = x[a] - x[w]
+                        dy = y[a] - y[w]
+                        r2 = dx * dx + dy * dy
+                        if r2 >= r2max or r2 == 0.0:
+                            continue
+                        t = 1.0 - 0.5 * np.sqrt(r2) * inv_h
+                        coeff = pair_momentum_coeff(p[a] / (rho[a] * rho[a]), p[w] / (rho[w] * rho[w]),
+                                                    (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy, rho[a] + rho[w],
+                                                    1.0 / (r2 + eps), viscosity)
+                        # force on a from w: -m_a m_w coeff grad_a W_aw; on w: its negative
+                        s = mass[a] * mass[w] * coeff * grad_norm * t * t * t
+                        fx += s * dx
+                        fy += s * dy
         out[w - start, 0] = fx
         out[w - start, 1] = fy
 
@@ -252,4 +253,4 @@ class ElasticBody:
     def penetrations(self, state: ParticleState, grid) -> tuple[int, int]:
         pos = self.body.solver.positions()
         return count_inside_triangles(state.n_fluid, state.x, state.y, np.ascontiguousarray(pos[:, 0]),
-                                      np.ascontiguousarray(pos[:, 1]), self.body.mesh.triangles, *grid.point_args())
+                                      np.ascontiguousarray(pos[:, 1]), self.body.mesh.triangles, *grid.box_args())

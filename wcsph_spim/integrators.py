@@ -45,10 +45,15 @@ class Systems:
         self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
         self._needs_forces = bool(self.bodies or self.elastic or self.track_impulse)
         self.rates_current = False     # the fluid's rates (and cell list) belong to the present state
+        self._forces = None            # the fluid's force on each group from the last evaluation
 
     def forces(self) -> np.ndarray | None:
         """The fluid's force on each dummy group, from the last evaluation (None if nothing needs it)."""
-        return self.fluid.group_forces() if self.fluid is not None and self._needs_forces else None
+        if self.fluid is None or not self._needs_forces:
+            return None
+        if self._forces is None:       # e.g. after a checkpoint restored the rates
+            self._forces = self.fluid.group_forces()
+        return self._forces
 
     def save(self) -> None:
         self.fluid.save_level_n()
@@ -65,6 +70,7 @@ class Systems:
     def evaluate(self):
         self.fluid.evaluate()
         self.rates_current = True
+        self._forces = None
         return self.forces()
 
     def accept(self, dt: float, forces) -> None:

@@ -22,7 +22,7 @@ def test_observed_order_and_richardson_recover_a_known_order():
 
 def sweep(cases_dir, out, jobs):
     return runner.invoke(app, ["convergence", str(cases_dir / "dam_break.yaml"), "--dx", "0.2", "--dx", "0.1",
-                               "--cfl", "0.25", "--dt", "2e-3", "--set", "time.end_time_s=0.3",
+                               "--cfl", "0.25", "--dt", "1e-3", "--set", "time.end_time_s=0.3",
                                "--set", "output.field_interval_s=null", "--jobs", str(jobs), "--out", str(out)])
 
 

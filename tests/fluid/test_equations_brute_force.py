@@ -26,7 +26,7 @@ def particles():
     p = C0 ** 2 * (rho - RHO0)
     mass = rho * (0.3 ** 2 / n) * rng.uniform(0.8, 1.2, n)
     group = np.concatenate([np.full(nf, -1), rng.integers(0, 2, nd)]).astype(np.int32)
-    grid = CellGrid.covering(-0.01, 0.31, -0.01, 0.31, 2.0 * H, n)
+    grid = CellGrid.covering(-0.01, 0.31, -0.01, 0.31, H, n, reach=2)     # the solver's cells (fluid/solver.py)
     grid.build(x, y)
     return dict(nf=nf, x=x, y=y, vx=vx, vy=vy, rho=rho, p=p, mass=mass, group=group, grid=grid,
                 dummy_ax=rng.normal(0.0, 5.0, nd), dummy_ay=rng.normal(0.0, 5.0, nd))

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from wcsph_spim.fluid.neighbours import CellGrid, count_pairs_within
 
@@ -10,12 +11,13 @@ def brute_force_pairs(x, y, radius):
     return set(zip(i[keep].tolist(), j[keep].tolist()))
 
 
-def test_cell_list_finds_exactly_the_brute_force_pairs():
+@pytest.mark.parametrize("reach", [1, 2, 3])
+def test_cell_list_finds_exactly_the_brute_force_pairs(reach):
     rng = np.random.default_rng(7)
     for n, radius in [(500, 0.05), (2000, 0.031), (50, 0.4)]:
         x = rng.uniform(-0.3, 0.7, n)
         y = rng.uniform(0.1, 1.1, n)
-        grid = CellGrid.covering(-0.3, 0.7, 0.1, 1.1, radius, n)
+        grid = CellGrid.covering(-0.3, 0.7, 0.1, 1.1, radius / reach, n, reach=reach)
         assert grid.build(x, y) == 0
         count = count_pairs_within(x, y, radius, *grid.args(), np.empty(0, np.int64), np.empty(0, np.int64))
         out_i, out_j = np.empty(count, np.int64), np.empty(count, np.int64)

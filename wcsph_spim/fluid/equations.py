@@ -46,7 +46,7 @@ def fluid_pressure(n_fluid, rho, kernel_sum, c0, rho0, surface_threshold, p, fre
 
 @njit(cache=True, parallel=True)
 def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_ay,
-                   ncx, ncy, cell_of, cell_start, sorted_index):
+                   reach, ncx, ncy, cell_of, cell_start, sorted_index):
     """Adami, Hu & Adams (2012) eq. 27: p_w = [sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W] / sum_f W,
     and rho_w = rho0 + p_w / c0^2 from the inverse equation of state."""
     n = x.size
@@ -58,21 +58,22 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
         sry = 0.0
         c = cell_of[w]
         if c >= 0:
-            y_lo, y_hi, x_lo, x_hi = particle_cells(c, ncx, ncy)
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
             for yy in range(y_lo, y_hi):
-                for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
-                    f = sorted_index[k]
-                    if f >= n_fluid:
-                        continue
-                    dx = x[w] - x[f]
-                    dy = y[w] - y[f]
-                    r2 = dx * dx + dy * dy
-                    if r2 < r2max:
-                        wk = wendland_w(np.sqrt(r2), h)
-                        sw += wk
-                        sp += p[f] * wk
-                        srx += rho[f] * dx * wk
-                        sry += rho[f] * dy * wk
+                for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
+                    for k in range(cell_start[cc], cell_start[cc + 1]):
+                        f = sorted_index[k]
+                        if f >= n_fluid:
+                            break            # a cell lists its fluid first: only dummies follow
+                        dx = x[w] - x[f]
+                        dy = y[w] - y[f]
+                        r2 = dx * dx + dy * dy
+                        if r2 < r2max:
+                            wk = wendland_w(np.sqrt(r2), h)
+                            sw += wk
+                            sp += p[f] * wk
+                            srx += rho[f] * dx * wk
+                            sry += rho[f] * dy * wk
         i = w - n_fluid
         pw = 0.0
         if sw > 0.0:
@@ -83,7 +84,7 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
 
 @njit(cache=True, parallel=True, error_model="numpy")   # no zero-division checks in the pair loop
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
-                hydrostatic_correction, gx, gy, ncx, ncy, cell_of, cell_start, sorted_index,
+                hydrostatic_correction, gx, gy, reach, ncx, ncy, cell_of, cell_start, sorted_index,
                 ax, ay, drho, group_accel, kernel_sum, pack):
     """Rates of the fluid particles. `pack` (n x 8) is scratch for the neighbours' data in cell order.
 
@@ -132,7 +133,7 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         x_a, y_a, vx_a, vy_a = x[a], y[a], vx[a], vy[a]
         k_sum = w0 * mass[a] / rho_a
         p_rho2_a = p[a] / (rho_a * rho_a)
-        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach, ncx, ncy)
         for yy in range(y_lo, y_hi):
             for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 b = sorted_index[k]
@@ -179,26 +180,28 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
 
 
 @njit(cache=True, parallel=True)
-def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h, x0, y0, inv_cell, ncx, ncy, cell_start, sorted_index, out):
+def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h, x0, y0, inv_cell, reach, ncx, ncy, cell_start, sorted_index,
+                           out):
     """Probe pressure: sum_f p_f W / sum_f W over the fluid around each point (NUMERICS.md 4);
     0 (dry: gauge pressure) where no fluid particle is within the kernel support."""
     r2max = 4.0 * h * h
     for i in prange(px.size):
         sw = 0.0
         sp = 0.0
-        y_lo, y_hi, x_lo, x_hi = point_cells(px[i], py[i], x0, y0, inv_cell, ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = point_cells(px[i], py[i], x0, y0, inv_cell, reach, ncx, ncy)
         for yy in range(y_lo, y_hi):
-            for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
-                f = sorted_index[k]
-                if f >= n_fluid:
-                    continue
-                dx = px[i] - x[f]
-                dy = py[i] - y[f]
-                r2 = dx * dx + dy * dy
-                if r2 < r2max:
-                    wk = wendland_w(np.sqrt(r2), h)
-                    sw += wk
-                    sp += p[f] * wk
+            for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
+                for k in range(cell_start[cc], cell_start[cc + 1]):
+                    f = sorted_index[k]
+                    if f >= n_fluid:
+                        break                # a cell lists its fluid first
+                    dx = px[i] - x[f]
+                    dy = py[i] - y[f]
+                    r2 = dx * dx + dy * dy
+                    if r2 < r2max:
+                        wk = wendland_w(np.sqrt(r2), h)
+                        sw += wk
+                        sp += p[f] * wk
         out[i] = sp / sw if sw > 0.0 else 0.0   # no water within reach: dry, gauge pressure 0
 
 
@@ -217,30 +220,44 @@ def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, v
         rho[i] = rho_n[i] + dt * drho[i]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0, free_surface):
     """Largest speed, acceleration, |rho - rho0|/rho0 off the free surface (the weak-compressibility
     check: a spray particle expanding at p = 0 says nothing about it), the same over all fluid
-    particles, and the first particle with a non-finite value (-1 if none)."""
-    v2 = 0.0
-    a2 = 0.0
-    dev = 0.0
-    dev_all = 0.0
+    particles, and the first particle with a non-finite value (-1 if none). Parallel over chunks,
+    each with its own maxima, reduced at the end (the result does not depend on the thread count)."""
+    n_chunks = 64
+    size = (n_fluid + n_chunks - 1) // n_chunks
+    part = np.zeros((n_chunks, 4))
+    first_bad = np.full(n_chunks, -1)
+    for c in prange(n_chunks):
+        v2 = 0.0
+        a2 = 0.0
+        dev = 0.0
+        dev_all = 0.0
+        for i in range(c * size, min((c + 1) * size, n_fluid)):
+            s = vx[i] * vx[i] + vy[i] * vy[i]
+            q = ax[i] * ax[i] + ay[i] * ay[i]
+            d = abs(rho[i] - rho0) / rho0
+            if not (np.isfinite(s) and np.isfinite(q) and np.isfinite(d)):
+                if first_bad[c] < 0:
+                    first_bad[c] = i
+                continue
+            v2 = max(v2, s)
+            a2 = max(a2, q)
+            dev_all = max(dev_all, d)
+            if not free_surface[i]:
+                dev = max(dev, d)
+        part[c, 0] = v2
+        part[c, 1] = a2
+        part[c, 2] = dev
+        part[c, 3] = dev_all
     bad = -1
-    for i in range(n_fluid):
-        s = vx[i] * vx[i] + vy[i] * vy[i]
-        q = ax[i] * ax[i] + ay[i] * ay[i]
-        d = abs(rho[i] - rho0) / rho0
-        if not (np.isfinite(s) and np.isfinite(q) and np.isfinite(d)):
-            if bad < 0:
-                bad = i
-            continue
-        v2 = max(v2, s)
-        a2 = max(a2, q)
-        dev_all = max(dev_all, d)
-        if not free_surface[i]:
-            dev = max(dev, d)
-    return np.sqrt(v2), np.sqrt(a2), dev, dev_all, bad
+    for c in range(n_chunks):
+        if first_bad[c] >= 0:
+            bad = first_bad[c]
+            break
+    return (np.sqrt(part[:, 0].max()), np.sqrt(part[:, 1].max()), part[:, 2].max(), part[:, 3].max(), bad)
 
 
 @njit(cache=True)

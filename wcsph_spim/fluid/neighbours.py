@@ -5,10 +5,14 @@ every rate evaluation allocates nothing. Kernels visit the 3 x 3 cells around a 
 inlined helpers `particle_cells` / `point_cells` give that window, and each of its rows is one
 contiguous range of `sorted_index`:
 
-    y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], ncx, ncy)
+    y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach, ncx, ncy)
     for yy in range(y_lo, y_hi):
         for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
             b = sorted_index[k]
+
+The sort is stable and the fluid particles come first in the state (0 .. n_fluid-1), so every
+cell lists its fluid particles before its dummies: a kernel that needs only the fluid near a point
+(the dummy pressure, the node reactions, the probes) walks cell by cell and stops at the first dummy.
 """
 
 from __future__ import annotations
@@ -16,43 +20,54 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True, inline="always")
-def particle_cells(c, ncx, ncy):
-    """(y_lo, y_hi, x_lo, x_hi): the 3 x 3 window of cells around cell c, clipped to the grid."""
+def particle_cells(c, reach, ncx, ncy):
+    """(y_lo, y_hi, x_lo, x_hi): the window of (2 reach + 1)^2 cells around cell c, clipped to the
+    grid; with cells of size 2h / reach it holds the kernel support of any point of cell c."""
     cx = c % ncx
     cy = c // ncx
-    return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 2, ncx)
+    return max(cy - reach, 0), min(cy + reach + 1, ncy), max(cx - reach, 0), min(cx + reach + 1, ncx)
 
 
 @njit(cache=True, inline="always")
-def point_cells(px, py, x0, y0, inv_cell, ncx, ncy):
+def point_cells(px, py, x0, y0, inv_cell, reach, ncx, ncy):
     """The same window around a point that need not be a particle (a probe); empty off the grid."""
     cx = int(np.floor((px - x0) * inv_cell))
     cy = int(np.floor((py - y0) * inv_cell))
-    return max(cy - 1, 0), min(cy + 2, ncy), max(cx - 1, 0), min(cx + 2, ncx)
+    return max(cy - reach, 0), min(cy + reach + 1, ncy), max(cx - reach, 0), min(cx + reach + 1, ncx)
+
+
+@njit(cache=True, parallel=True)
+def _cell_indices(x, y, x0, y0, inv_cell, ncx, ncy, cell_of):
+    """Each particle's cell (-1 outside the grid or non-finite), in parallel; returns how many are out."""
+    outside = 0
+    for i in prange(x.size):
+        cx = int(np.floor((x[i] - x0) * inv_cell)) if np.isfinite(x[i]) else -1
+        cy = int(np.floor((y[i] - y0) * inv_cell)) if np.isfinite(y[i]) else -1
+        if cx < 0 or cy < 0 or cx >= ncx or cy >= ncy:
+            cell_of[i] = -1
+            outside += 1
+        else:
+            cell_of[i] = cy * ncx + cx
+    return outside
 
 
 @njit(cache=True)
 def build_cell_list(x, y, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, cell_fill, sorted_index):
-    """Counting sort of particles into cells; returns how many particles lie outside the grid."""
+    """Counting sort of particles into cells (stable: a cell lists its particles in index order);
+    returns how many particles lie outside the grid."""
     n = x.size
     ncell = ncx * ncy
+    outside = _cell_indices(x, y, x0, y0, inv_cell, ncx, ncy, cell_of)
     for c in range(ncell + 1):
         cell_start[c] = 0
-    outside = 0
     for i in range(n):
-        cx = int(np.floor((x[i] - x0) * inv_cell))
-        cy = int(np.floor((y[i] - y0) * inv_cell))
-        if cx < 0 or cy < 0 or cx >= ncx or cy >= ncy or not (np.isfinite(x[i]) and np.isfinite(y[i])):
-            cell_of[i] = -1
-            outside += 1
-            continue
-        c = cy * ncx + cx
-        cell_of[i] = c
-        cell_start[c + 1] += 1
+        c = cell_of[i]
+        if c >= 0:
+            cell_start[c + 1] += 1
     for c in range(ncell):
         cell_start[c + 1] += cell_start[c]
     for c in range(ncell):
@@ -66,7 +81,7 @@ def build_cell_list(x, y, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, cell_
 
 
 @njit(cache=True)
-def count_pairs_within(x, y, radius, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
+def count_pairs_within(x, y, radius, reach, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
     """All ordered pairs (i, j), i != j, closer than `radius`, found through the cell list.
 
     With out_i.size == 0 only counts; used by tests and diagnostics, not by the solver.
@@ -78,7 +93,7 @@ def count_pairs_within(x, y, radius, ncx, ncy, cell_of, cell_start, sorted_index
         c = cell_of[i]
         if c < 0:
             continue
-        y_lo, y_hi, x_lo, x_hi = particle_cells(c, ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
         for yy in range(y_lo, y_hi):
             for s in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 j = sorted_index[s]
@@ -101,6 +116,7 @@ class CellGrid:
     x0: float
     y0: float
     cell_size: float
+    reach: int             # cells from a particle's own to the edge of its kernel support
     ncx: int
     ncy: int
     cell_of: np.ndarray
@@ -110,10 +126,12 @@ class CellGrid:
 
     @classmethod
     def covering(cls, x_min: float, x_max: float, y_min: float, y_max: float, cell_size: float,
-                 n_particles: int) -> "CellGrid":
+                 n_particles: int, reach: int = 1) -> "CellGrid":
+        """Cells of `cell_size`, visited `reach` cells around a particle's: cell_size * reach must be
+        at least the interaction radius (2h)."""
         ncx = max(1, int(np.ceil((x_max - x_min) / cell_size)))
         ncy = max(1, int(np.ceil((y_max - y_min) / cell_size)))
-        return cls(x0=x_min, y0=y_min, cell_size=cell_size, ncx=ncx, ncy=ncy,
+        return cls(x0=x_min, y0=y_min, cell_size=cell_size, reach=reach, ncx=ncx, ncy=ncy,
                    cell_of=np.empty(n_particles, np.int64),
                    cell_start=np.empty(ncx * ncy + 1, np.int64),
                    cell_fill=np.empty(ncx * ncy, np.int64),
@@ -134,8 +152,13 @@ class CellGrid:
 
     def args(self):
         """The grid as the positional arguments of the kernels that visit a particle's neighbours."""
-        return (self.ncx, self.ncy, self.cell_of, self.cell_start, self.sorted_index)
+        return (self.reach, self.ncx, self.ncy, self.cell_of, self.cell_start, self.sorted_index)
 
     def point_args(self):
         """The grid as the positional arguments of the kernels that visit the particles near a point."""
+        return (self.x0, self.y0, 1.0 / self.cell_size, self.reach, self.ncx, self.ncy, self.cell_start,
+                self.sorted_index)
+
+    def box_args(self):
+        """The grid as the positional arguments of the kernels that visit the cells under a box."""
         return (self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy, self.cell_start, self.sorted_index)

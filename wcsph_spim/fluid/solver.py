@@ -13,6 +13,11 @@ from ..state import FluidRates, ParticleState
 from . import equations as eq
 from .neighbours import CellGrid
 
+# cells of size h visited 2 around a particle's (5 x 5) instead of 2h and 1 (3 x 3): 25 h^2 of
+# candidates instead of 36 h^2; one evaluation of the dam break 13 % faster at dx = 0.007 (5.82 against
+# 6.7 ms), 30 % at dx = 0.02, 3 % at dx = 0.0035 (BENCHMARKS.md); 3 cells each side was slower again
+CELL_REACH = 2
+
 
 class FluidSolver:
     def __init__(self, params: FluidParameters, state: ParticleState, n_groups: int,
@@ -20,13 +25,15 @@ class FluidSolver:
         self.params = params
         self.state = state
         self.rates = FluidRates.allocate(state.n_fluid, n_groups)
-        self.grid = CellGrid.covering(*domain, cell_size=2.0 * params.h, n_particles=state.n)
+        self.grid = CellGrid.covering(*domain, cell_size=2.0 * params.h / CELL_REACH, n_particles=state.n,
+                                      reach=CELL_REACH)
         self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
         nf = state.n_fluid
         self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
         self.evaluations = 0
         self._kernel_sum_ready = False
         self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
+        self._extremes = None       # of the present state and rates; cleared by whatever changes them
 
     # -- one rate evaluation: three gather passes ------------------------------------------
     def _build_cell_list(self) -> None:
@@ -60,17 +67,22 @@ class FluidSolver:
                            r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, self._neighbour_pack)
             self._kernel_sum_ready = True
         self.evaluations += 1
+        self._extremes = None
 
     def refresh_pressures(self) -> None:
         """The cell list and the pressures of the present state, without the rates: what probes and
         the penetration checks read at a sample (the free-surface flags from the last kernel sums)."""
         self._build_cell_list()
         self._pressures()
+        self._extremes = None
 
     def extremes(self) -> tuple[float, float, float, float, int]:
         """(max |v|, max |a|, max |rho-rho0|/rho0 off the free surface, the same for all, first bad)."""
-        s, r = self.state, self.rates
-        return eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0, r.free_surface)
+        if self._extremes is None:        # the guard and the next step's dt read the same state
+            s, r = self.state, self.rates
+            self._extremes = eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0,
+                                               r.free_surface)
+        return self._extremes
 
     def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
         """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|)."""
@@ -91,12 +103,14 @@ class FluidSolver:
         s, r, n = self.state, self.rates, self._saved
         eq.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
                         s.x, s.y, s.vx, s.vy, s.rho)
+        self._extremes = None
 
     def group_forces(self) -> np.ndarray:
         """(n_groups, 2) force [N/m] that the fluid exerts on each dummy group, as the exact
         reaction of the pairwise forces the group exerts on the fluid."""
         nf = self.state.n_fluid
-        return -np.einsum("a,agk->gk", self.state.mass[:nf], self.rates.group_accel)
+        g = self.rates.group_accel
+        return -(self.state.mass[:nf] @ g.reshape(nf, -1)).reshape(g.shape[1], 2)
 
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
@@ -110,6 +124,7 @@ class FluidSolver:
         for arr in (r.ax, r.ay, r.drho, r.kernel_sum, r.free_surface, r.group_accel):
             arr[:] = arr[order]
         self._build_cell_list()
+        self._extremes = None
 
     def penetrations(self) -> tuple[int, int]:
         s = self.state

@@ -65,30 +65,37 @@ class SmoothingDomains:
 
 
 def edge_smoothing_domains(mesh: TriMesh) -> SmoothingDomains:
+    """Paper eq. 5, for every edge at once: slots 0 and 1 hold the edge's own nodes, slot 2 the
+    vertex opposite it in its first triangle, slot 3 the one in its second (-1 on the boundary);
+    b_I^k = (1/A_k) sum_{e at k} (A_e/3) grad N_I^e, A_k = sum_{e at k} A_e/3."""
     tri = mesh.triangles
     grads = triangle_gradients(mesh)
-    area = mesh.areas
-    pairs = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    owner = np.tile(np.arange(len(tri)), 3)
-    key = np.sort(pairs, axis=1)
-    edges, inverse = np.unique(key, axis=0, return_inverse=True)
+    third = mesh.areas / 3.0
+    n_tri = len(tri)
+    local_edges = np.array([[0, 1], [1, 2], [2, 0]])
+    pairs = np.concatenate([tri[:, le] for le in local_edges])          # (3 n_tri, 2), edge-major
+    owner = np.tile(np.arange(n_tri), 3)
+    opposite_local = np.repeat([2, 0, 1], n_tri)                          # the vertex not on the edge
+    edges, inverse = np.unique(np.sort(pairs, axis=1), axis=0, return_inverse=True)
     inverse = inverse.ravel()
     n_edges = len(edges)
-    nodes = np.full((n_edges, 4), -1, np.int64)
-    gradients = np.zeros((n_edges, 4, 2))
-    areas = np.zeros(n_edges)
     counts = np.bincount(inverse, minlength=n_edges)
     if counts.max() > 2:
         raise ValueError("an edge is shared by more than two triangles: the mesh is not a manifold")
-    for edge_k, e in zip(inverse, owner):
-        areas[edge_k] += area[e] / 3.0
-        for local in range(3):
-            node = tri[e, local]
-            slots = nodes[edge_k]
-            hit = np.flatnonzero(slots == node)
-            slot = hit[0] if hit.size else np.flatnonzero(slots == -1)[0]
-            nodes[edge_k, slot] = node
-            gradients[edge_k, slot] += (area[e] / 3.0) * grads[e, local]
+    order = np.argsort(inverse, kind="stable")
+    first = np.zeros(len(inverse), bool)
+    first[order[np.r_[True, inverse[order][1:] != inverse[order][:-1]]]] = True
+    nodes = np.full((n_edges, 4), -1, np.int64)
+    nodes[:, :2] = edges
+    opposite = tri[owner, opposite_local]
+    opposite_slot = np.where(first, 2, 3)
+    nodes[inverse, opposite_slot] = opposite
+    gradients = np.zeros((n_edges, 4, 2))
+    for local in range(3):                   # each vertex of each (edge, triangle) pair
+        node = tri[owner, local]
+        slot = np.where(node == edges[inverse, 0], 0, np.where(node == edges[inverse, 1], 1, opposite_slot))
+        np.add.at(gradients, (inverse, slot), third[owner, None] * grads[owner, local])
+    areas = np.bincount(inverse, weights=third[owner], minlength=n_edges)
     gradients /= areas[:, None, None]
     return SmoothingDomains(nodes=nodes, gradients=gradients, areas=areas, edges=edges)
 
