@@ -260,6 +260,26 @@ def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0, free_surface):
     return (np.sqrt(part[:, 0].max()), np.sqrt(part[:, 1].max()), part[:, 2].max(), part[:, 3].max(), bad)
 
 
+@njit(cache=True, parallel=True)
+def group_forces(n_fluid, mass, group_accel):
+    """(groups, 2) force the fluid exerts on each dummy group: -sum_a m_a group_accel[a, g, :], the
+    exact reaction of the pair forces (chunked partial sums, reduced in a fixed order). A kernel and
+    not a BLAS product: BLAS's own threads, left spinning, slowed every numba kernel after it 5-20x."""
+    n_chunks = 64
+    size = (n_fluid + n_chunks - 1) // n_chunks
+    n_groups = group_accel.shape[1]
+    part = np.zeros((n_chunks, n_groups, 2))
+    for c in prange(n_chunks):
+        for a in range(c * size, min((c + 1) * size, n_fluid)):
+            for g in range(n_groups):
+                part[c, g, 0] -= mass[a] * group_accel[a, g, 0]
+                part[c, g, 1] -= mass[a] * group_accel[a, g, 1]
+    out = np.zeros((n_groups, 2))
+    for c in range(n_chunks):
+        out += part[c]
+    return out
+
+
 @njit(cache=True)
 def count_inside_boxes(n_fluid, x, y, boxes):
     """Fluid particles strictly inside any solid box (x_min, x_max, y_min, y_max): penetrations."""

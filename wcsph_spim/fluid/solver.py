@@ -108,9 +108,7 @@ class FluidSolver:
     def group_forces(self) -> np.ndarray:
         """(n_groups, 2) force [N/m] that the fluid exerts on each dummy group, as the exact
         reaction of the pairwise forces the group exerts on the fluid."""
-        nf = self.state.n_fluid
-        g = self.rates.group_accel
-        return -(self.state.mass[:nf] @ g.reshape(nf, -1)).reshape(g.shape[1], 2)
+        return eq.group_forces(self.state.n_fluid, self.state.mass, self.rates.group_accel)
 
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
