@@ -44,7 +44,7 @@ def test_scolan_mid_span_deflection_follows_the_semi_analytical_curve(scolan):
     assert errors[("B_deflection_m", SEMI)]["relative_l2"] <= 0.10
 
 
-@pytest.mark.unmet_at((0.01, 0.005), "B(2.2 ms) is 9.28 mm at dx 0.01 and 9.19 mm at dx 0.005, below the "
+@pytest.mark.unmet_at((0.01, 0.005), "B(2.2 ms) is 9.30 mm at dx 0.01 and 9.21 mm at dx 0.005, below the "
                       "reference 11.1 mm - 10 % (VALIDATION.md, case 3)")
 def test_scolan_mid_span_deflection_at_2_2_ms(scolan):
     _, _, h = scolan
