@@ -82,7 +82,10 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
         rho[w] = rho0 + pw / (c0 * c0)
 
 
-@njit(cache=True, parallel=True, error_model="numpy")   # no zero-division checks in the pair loop
+# no zero-division checks in the pair loop; sums may be reassociated and fused (10-14 % faster, best of
+# 5 x 40 evaluations: 5.46-5.61 against 5.98-6.38 ms, BENCHMARKS.md), but NaN and inf keep their IEEE
+# meaning ("nnan" and "ninf" left out) so that the non-finite guard still sees a broken state
+@njit(cache=True, parallel=True, error_model="numpy", fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
                 hydrostatic_correction, gx, gy, reach, ncx, ncy, cell_of, cell_start, sorted_index,
                 ax, ay, drho, group_accel, kernel_sum, pack):
