@@ -224,16 +224,16 @@ def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, v
 
 
 @njit(cache=True, parallel=True)
-def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0, free_surface):
+def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0, free_surface, part, first_bad):
     """Largest speed, acceleration, |rho - rho0|/rho0 off the free surface (the weak-compressibility
     check: a spray particle expanding at p = 0 says nothing about it), the same over all fluid
     particles, and the first particle with a non-finite value (-1 if none). Parallel over chunks,
-    each with its own maxima, reduced at the end (the result does not depend on the thread count)."""
-    n_chunks = 64
+    each with its own maxima in the scratch `part` (chunks x 4) and `first_bad` (chunks), reduced at
+    the end (the result does not depend on the thread count)."""
+    n_chunks = part.shape[0]
     size = (n_fluid + n_chunks - 1) // n_chunks
-    part = np.zeros((n_chunks, 4))
-    first_bad = np.full(n_chunks, -1)
     for c in prange(n_chunks):
+        first_bad[c] = -1
         v2 = 0.0
         a2 = 0.0
         dev = 0.0
@@ -264,15 +264,16 @@ def fluid_extremes(n_fluid, vx, vy, ax, ay, rho, rho0, free_surface):
 
 
 @njit(cache=True, parallel=True)
-def group_forces(n_fluid, mass, group_accel):
+def group_forces(n_fluid, mass, group_accel, part):
     """(groups, 2) force the fluid exerts on each dummy group: -sum_a m_a group_accel[a, g, :], the
-    exact reaction of the pair forces (chunked partial sums, reduced in a fixed order). A kernel and
-    not a BLAS product: BLAS's own threads, left spinning, slowed every numba kernel after it 5-20x."""
-    n_chunks = 64
+    exact reaction of the pair forces (chunked partial sums in the scratch `part`, chunks x groups x 2,
+    reduced in a fixed order). A kernel and not a BLAS product: BLAS's own threads, left spinning,
+    slowed every numba kernel after it 5-20x."""
+    n_chunks = part.shape[0]
     size = (n_fluid + n_chunks - 1) // n_chunks
     n_groups = group_accel.shape[1]
-    part = np.zeros((n_chunks, n_groups, 2))
     for c in prange(n_chunks):
+        part[c, :, :] = 0.0
         for a in range(c * size, min((c + 1) * size, n_fluid)):
             for g in range(n_groups):
                 part[c, g, 0] -= mass[a] * group_accel[a, g, 0]

@@ -34,6 +34,8 @@ class FluidSolver:
         self._kernel_sum_ready = False
         self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
         self._extremes = None       # of the present state and rates; cleared by whatever changes them
+        self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
+        self._forces_scratch = np.zeros((64, max(n_groups, 1), 2))                  # per-chunk sums
 
     # -- one rate evaluation: three gather passes ------------------------------------------
     def _build_cell_list(self) -> None:
@@ -81,7 +83,7 @@ class FluidSolver:
         if self._extremes is None:        # the guard and the next step's dt read the same state
             s, r = self.state, self.rates
             self._extremes = eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0,
-                                               r.free_surface)
+                                               r.free_surface, *self._extremes_scratch)
         return self._extremes
 
     def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
@@ -108,7 +110,7 @@ class FluidSolver:
     def group_forces(self) -> np.ndarray:
         """(n_groups, 2) force [N/m] that the fluid exerts on each dummy group, as the exact
         reaction of the pairwise forces the group exerts on the fluid."""
-        return eq.group_forces(self.state.n_fluid, self.state.mass, self.rates.group_accel)
+        return eq.group_forces(self.state.n_fluid, self.state.mass, self.rates.group_accel, self._forces_scratch)
 
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
