@@ -37,7 +37,6 @@ class Systems:
     elastic: list = field(default_factory=list)        # ElasticBody (coupling.py)
     solids: list = field(default_factory=list)         # SolidBody without fluid
     track_impulse: bool = False                        # accumulate group_impulse (an impulse probe asks)
-    max_solid_substeps: int = 0
 
     def __post_init__(self) -> None:
         groups = self.fluid.rates.group_accel.shape[1] if self.fluid is not None else 0
@@ -79,12 +78,15 @@ class Systems:
         for e in self.elastic:
             e.take_fluid_load(self.fluid, forces, dt)
 
-    def advance_solids(self, t_n: float, dt: float) -> None:
+    def advance_solids(self, t_n: float, dt: float) -> int:
+        """The solids over [t_n, t_n + dt]; returns the most substeps any of them took."""
+        substeps = 0
         for body, load in zip(self.solids, self._solid_loads):
             body.external_forces(t_n, load)
-            self.max_solid_substeps = max(self.max_solid_substeps, body.solver.advance(dt, load))
+            substeps = max(substeps, body.solver.advance(dt, load))
         for e in self.elastic:
-            self.max_solid_substeps = max(self.max_solid_substeps, e.advance(t_n, dt, self.fluid.state))
+            substeps = max(substeps, e.advance(t_n, dt, self.fluid.state))
+        return substeps
 
 
 class PredictorCorrector:
@@ -98,7 +100,8 @@ class PredictorCorrector:
         if systems.fluid is not None and not systems.rates_current:
             systems.evaluate()
 
-    def step(self, systems: Systems, t_n: float, dt: float) -> None:
+    def step(self, systems: Systems, t_n: float, dt: float) -> int:
+        """One step; returns the most solid substeps taken in it."""
         if systems.fluid is not None:
             forces = systems.forces()
             systems.save()
@@ -106,7 +109,7 @@ class PredictorCorrector:
             forces = systems.evaluate()               # F(phi^{n+1/2})
             systems.accept(dt, forces)
             systems.stage(t_n, dt, forces)             # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
-        systems.advance_solids(t_n, dt)
+        return systems.advance_solids(t_n, dt)
 
     def at_sample(self, systems: Systems) -> None:
         """Probes read pressures and the cell list of the sampled state: a full evaluation, which the

@@ -192,8 +192,8 @@ class TimeLoop:
         # reach the next sample (or the end) in equal steps no longer than dt
         remaining = min(self.next_sample, self.end_time_s) - stats.t_s
         dt = remaining / math.ceil(remaining / dt - 1e-9)
-        self.integrator.step(self.systems, stats.t_s, dt)
-        stats.max_solid_substeps = self.systems.max_solid_substeps
+        substeps = self.integrator.step(self.systems, stats.t_s, dt)
+        stats.max_solid_substeps = max(stats.max_solid_substeps, substeps)
         stats.t_s += dt
         self.step += 1
         stats.steps = self.step

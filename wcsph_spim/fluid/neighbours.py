@@ -1,7 +1,8 @@
 """Cell-linked list with cell size 2h (the kernel support), built by a counting sort.
 
 `CellGrid` holds the fixed grid geometry and the reusable index arrays, so rebuilding the list
-every rate evaluation allocates nothing. Kernels visit the 3 x 3 cells around a particle: the
+every rate evaluation allocates nothing. Kernels visit the cells within `reach` of a particle's own
+(the solver uses cells of size h and reach 2, a 5 x 5 window holding the support 2h): the
 inlined helpers `particle_cells` / `point_cells` give that window, and each of its rows is one
 contiguous range of `sorted_index`:
 

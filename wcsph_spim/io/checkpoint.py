@@ -30,7 +30,7 @@ VERSION = 1
 # the state that matters, per kind of object; everything else is rebuilt from the case or
 # recomputed by the next step (the level-n copy, the neighbour pack, the cell list)
 LOOP_FIELDS = ("step", "n_samples", "next_sample")
-SYSTEMS_FIELDS = ("rates_current", "group_impulse", "max_solid_substeps")
+SYSTEMS_FIELDS = ("rates_current", "group_impulse")
 STATS_FIELDS = ("steps", "dt_min_s", "dt_max_s", "max_density_deviation", "max_density_deviation_all",
                 "max_penetrations", "min_jacobian", "max_solid_substeps", "wall_time_s", "t_s")
 FLUID_FIELDS = ("evaluations", "_kernel_sum_ready")
