@@ -33,3 +33,20 @@ def test_cell_list_reports_particles_outside_the_grid():
     grid = CellGrid.covering(0.0, 1.0, 0.0, 1.0, 0.25, 4)
     assert grid.build(x, y) == 2
     assert list(grid.cell_of[2:]) == [-1, -1]
+
+
+def test_rebuilt_cell_list_equals_a_fresh_one_as_the_particles_move():
+    """A rebuild rewrites only the cells near the occupied range: the cells the particles left must be
+    emptied, and every cell of the grid (also far from the particles, as a probe reads it) must read
+    as a list built from scratch."""
+    rng = np.random.default_rng(3)
+    n = 400
+    reused = CellGrid.covering(0.0, 2.0, 0.0, 3.0, 0.05, n, reach=2)
+    for centre_y, spread in [(0.3, 0.2), (2.6, 0.1), (1.4, 0.9), (0.1, 0.05), (2.9, 0.02)]:
+        x = rng.uniform(0.5, 1.5, n)
+        y = np.clip(rng.normal(centre_y, spread, n), 0.0, 2.999)
+        fresh = CellGrid.covering(0.0, 2.0, 0.0, 3.0, 0.05, n, reach=2)
+        assert reused.build(x, y) == 0 and fresh.build(x, y) == 0
+        np.testing.assert_array_equal(reused.cell_start, fresh.cell_start)
+        np.testing.assert_array_equal(reused.sorted_index, fresh.sorted_index)
+        assert reused.live_cells[1] - reused.live_cells[0] < reused.ncx * reused.ncy or spread > 0.5

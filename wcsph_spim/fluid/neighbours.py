@@ -57,27 +57,53 @@ def _cell_indices(x, y, x0, y0, inv_cell, ncx, ncy, cell_of):
 
 
 @njit(cache=True)
-def build_cell_list(x, y, x0, y0, inv_cell, ncx, ncy, cell_of, cell_start, cell_fill, sorted_index):
+def build_cell_list(x, y, x0, y0, inv_cell, reach, ncx, ncy, cell_of, cell_start, cell_fill, sorted_index,
+                    live_cells):
     """Counting sort of particles into cells (stable: a cell lists its particles in index order);
-    returns how many particles lie outside the grid."""
+    returns how many particles lie outside the grid.
+
+    Only the cells a neighbour window can read are rewritten: from `reach` rows and columns before
+    the first occupied cell to as far after the last (`live_cells` keeps that range between builds,
+    so cells the water has left are emptied). Outside it `cell_start` stays 0 below and the particle
+    count above, so a query anywhere on the grid (a probe far from the water) finds its cells empty.
+    A tall tank whose water fills its lower part rebuilds only that part.
+    """
     n = x.size
     ncell = ncx * ncy
     outside = _cell_indices(x, y, x0, y0, inv_cell, ncx, ncy, cell_of)
-    for c in range(ncell + 1):
-        cell_start[c] = 0
+    first = ncell
+    last = -1
+    for i in range(n):
+        c = cell_of[i]
+        if c >= 0:
+            first = min(first, c)
+            last = max(last, c)
+    lo = max(first - reach * ncx - reach, 0)
+    hi = min(last + reach * ncx + reach + 1, ncell)
+    if last < 0:
+        lo, hi = 0, ncell
+    inside = n - outside
+    if live_cells[2] != inside:          # the count above the range changes: rewrite everything
+        live_cells[0], live_cells[1] = 0, ncell
+    a = min(lo, live_cells[0])
+    b = max(hi, live_cells[1])
+    cell_start[a:b + 1] = 0             # slices and a running sum: numba's fastest loops here
     for i in range(n):
         c = cell_of[i]
         if c >= 0:
             cell_start[c + 1] += 1
-    for c in range(ncell):
-        cell_start[c + 1] += cell_start[c]
-    for c in range(ncell):
-        cell_fill[c] = cell_start[c]
+    running = 0                          # cell_start[a] = 0: no particle below; above b: `inside`
+    for c in range(a + 1, b + 1):
+        running += cell_start[c]
+        cell_start[c] = running
+    if last >= 0:
+        cell_fill[first:last + 1] = cell_start[first:last + 1]
     for i in range(n):
         c = cell_of[i]
         if c >= 0:
             sorted_index[cell_fill[c]] = i
             cell_fill[c] += 1
+    live_cells[0], live_cells[1], live_cells[2] = lo, hi, inside
     return outside
 
 
@@ -124,6 +150,7 @@ class CellGrid:
     cell_start: np.ndarray
     cell_fill: np.ndarray
     sorted_index: np.ndarray
+    live_cells: np.ndarray   # [first, last) cells the last build wrote, and its particle count
 
     @classmethod
     def covering(cls, x_min: float, x_max: float, y_min: float, y_max: float, cell_size: float,
@@ -136,7 +163,8 @@ class CellGrid:
                    cell_of=np.empty(n_particles, np.int64),
                    cell_start=np.empty(ncx * ncy + 1, np.int64),
                    cell_fill=np.empty(ncx * ncy, np.int64),
-                   sorted_index=np.empty(n_particles, np.int64))
+                   sorted_index=np.empty(n_particles, np.int64),
+                   live_cells=np.array([0, ncx * ncy, -1], np.int64))
 
     @property
     def x_max(self) -> float:
@@ -148,8 +176,9 @@ class CellGrid:
 
     def build(self, x: np.ndarray, y: np.ndarray) -> int:
         """Sort particles into cells; returns the number outside the grid."""
-        return build_cell_list(x, y, self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy,
-                               self.cell_of, self.cell_start, self.cell_fill, self.sorted_index)
+        return build_cell_list(x, y, self.x0, self.y0, 1.0 / self.cell_size, self.reach, self.ncx, self.ncy,
+                               self.cell_of, self.cell_start, self.cell_fill, self.sorted_index,
+                               self.live_cells)
 
     def args(self):
         """The grid as the positional arguments of the kernels that visit a particle's neighbours."""
