@@ -27,7 +27,7 @@ from scipy.spatial import cKDTree
 from wcsph_spim.analysis.hydroelastic.case_theory import elastic_theory
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.case.schema import SolidPressureProbe
-from wcsph_spim.coupling import node_fluid_forces
+from wcsph_spim.fluid.equations import dummy_fluid_forces
 from wcsph_spim.fluid import equations as eq
 from wcsph_spim.fluid.neighbours import CellGrid
 from wcsph_spim.scene import build_scene
@@ -70,7 +70,7 @@ def main() -> None:
             vx, vy = np.ascontiguousarray(vel[:, 0]), np.ascontiguousarray(vel[:, 1])
             rho, p = g["density_kg_per_m3"][:].copy(), g["pressure_Pa"][:].copy()
             grid.build(x, y)
-            node_fluid_forces(body.start, body.stop, nf, x, y, vx, vy, rho, p, mass, params.h, params.c0,
+            dummy_fluid_forces(body.start, body.stop, nf, x, y, vx, vy, rho, p, mass, params.h, params.c0,
                               params.alpha, *grid.args(), loads)
             nx, ny = x[body.start:body.stop], y[body.start:body.stop]
             normal = loads @ inward

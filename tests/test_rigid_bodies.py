@@ -21,8 +21,19 @@ def running_mean(t, v, width_s):
     return out
 
 
-def test_floating_box_stays_at_rest_with_force_balancing_weight(tmp_path):
-    loaded = load_case(CASES / "floating_box.yaml", ["time.end_time_s=0.6", "output.field_interval_s=null"])
+# load probes on the floating box (body coordinates, bottom at y = 0, draft 0.1 m): the bottom in
+# three windows that tile it, and the wetted part of the right side
+BOX_LOAD_PROBES = ("[{kind: body_motion, name: box, body: box},"
+                   " {kind: body_pressure, name: bottom_left, body: box, x_m: -0.1333333, y_m: 0.0, window_m: 0.1333333},"
+                   " {kind: body_pressure, name: bottom_mid, body: box, x_m: 0.0, y_m: 0.0, window_m: 0.1333334},"
+                   " {kind: body_pressure, name: bottom_right, body: box, x_m: 0.1333333, y_m: 0.0, window_m: 0.1333333},"
+                   " {kind: body_pressure, name: side, body: box, x_m: 0.2, y_m: 0.05, window_m: 0.06},"
+                   " {kind: body_pressure, name: below_water, body: box, x_m: 0.0, y_m: -0.01, measure: fluid}]")
+
+
+def test_floating_box_stays_at_rest_with_force_balancing_weight_and_load_probes_reading_rho_g_depth(tmp_path):
+    loaded = load_case(CASES / "floating_box.yaml", ["time.end_time_s=0.6", "output.field_interval_s=null",
+                                                     f"probes={BOX_LOAD_PROBES}"])
     result = run_case(loaded, tmp_path)
     assert result.completed and result.summary["wall_penetrations"] == 0
     h = read_probe_csv(tmp_path / "probes.csv")
@@ -31,6 +42,14 @@ def test_floating_box_stays_at_rest_with_force_balancing_weight(tmp_path):
     assert h["box_force_y_N_per_m"][late].mean() == pytest.approx(weight, rel=0.02)
     assert np.abs(h["box_velocity_y_m_per_s"]).max() < 0.01
     assert np.abs(h["box_penetration_m"] - 0.1).max() < 0.25 * loaded.case.discretisation.dx_m
+    # the load probes read rho0 g depth to the hydrostatic bar of 2 % (measured 0.1 %; the water's own
+    # pressure half a spacing under the bottom, `below_water`, reads 19 % above it: VALIDATION.md), and
+    # the bottom's three windows add up to the weight they carry
+    bottom = [h[f"bottom_{k}_pressure_Pa"][late].mean() for k in ("left", "mid", "right")]
+    for value in bottom:
+        assert value == pytest.approx(1000.0 * G * 0.1, rel=0.02)
+    assert 0.4 / 3.0 * sum(bottom) == pytest.approx(weight, rel=0.02)
+    assert h["side_pressure_Pa"][late].mean() == pytest.approx(1000.0 * G * 0.05, rel=0.02)
 
 
 @pytest.fixture(scope="module")

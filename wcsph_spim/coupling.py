@@ -11,8 +11,8 @@ The solid's mesh nodes are the fluid's dummy particles of that body. Each fluid 
 4. the solid advances over the fluid step, sub-cycled at its own stable step, with that load held.
 
 This module is the coupling's one home: the time loop calls `ElasticBody.take_fluid_load` after
-the fluid's half-step evaluation and `ElasticBody.advance` once the fluid has stepped; the
-node-side reaction kernel `node_fluid_forces` sits here beside them.
+the fluid's half-step evaluation and `ElasticBody.advance` once the fluid has stepped; the nodes'
+share of the pair forces is the fluid's `dummy_fluid_forces` (fluid/equations.py).
 """
 
 from __future__ import annotations
@@ -22,9 +22,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit, prange
 
-from .fluid.equations import pair_momentum_coeff
-from .fluid.kernel import NORM_2D
-from .fluid.neighbours import particle_cells
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
 from .state import ParticleState
@@ -99,46 +96,6 @@ def count_inside_triangles(n_fluid, x, y, nodes_x, nodes_y, triangles, x0, y0, i
     return count, first
 
 
-@njit(cache=True, parallel=True)
-def node_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
-                      reach, ncx, ncy, cell_of, cell_start, sorted_index, out):
-    """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
-    the pressure and viscous pair terms of `fluid_rates` (the same `pair_momentum_coeff`), gathered
-    on the dummy side, so their sum is minus the group's part of sum_a m_a dv_a/dt."""
-    r2max = 4.0 * h * h
-    eps = 0.01 * h * h
-    viscosity = alpha * h * c0
-    inv_h = 1.0 / h
-    grad_norm = -5.0 * NORM_2D / (h * h * h * h)    # grad_a W = grad_norm t^3 r_aw, t = 1 - q/2
-    for w in prange(start, stop):
-        fx = 0.0
-        fy = 0.0
-        c = cell_of[w]
-        if c >= 0:
-            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
-            for yy in range(y_lo, y_hi):
-                for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
-                    for k in range(cell_start[cc], cell_start[cc + 1]):
-                        a = sorted_index[k]
-                        if a >= n_fluid:
-                            break            # a cell lists its fluid first: only dummies follow
-                        dx = x[a] - x[w]
-                        dy = y[a] - y[w]
-                        r2 = dx * dx + dy * dy
-                        if r2 >= r2max or r2 == 0.0:
-                            continue
-                        t = 1.0 - 0.5 * np.sqrt(r2) * inv_h
-                        coeff = pair_momentum_coeff(p[a] / (rho[a] * rho[a]), p[w] / (rho[w] * rho[w]),
-                                                    (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy, rho[a] + rho[w],
-                                                    1.0 / (r2 + eps), viscosity)
-                        # force on a from w: -m_a m_w coeff grad_a W_aw; on w: its negative
-                        s = mass[a] * mass[w] * coeff * grad_norm * t * t * t
-                        fx += s * dx
-                        fy += s * dy
-        out[w - start, 0] = fx
-        out[w - start, 1] = fy
-
-
 def face_node_normals(positions: np.ndarray, segments: np.ndarray, nodes: np.ndarray) -> np.ndarray:
     """Unit outward normals at the nodes of a face: the mean of the adjacent segments' normals."""
     a = positions[segments[:, 0]]
@@ -209,9 +166,7 @@ class ElasticBody:
         """Nodal loads of the fluid [N/m], into `out`, as the case's `fluid_load` says; the fluid's
         cell list must be current (it is after an evaluation, until the next sort)."""
         if self.body.spec.fluid_load == "pairwise":
-            s, p = fluid.state, fluid.params
-            node_fluid_forces(self.start, self.stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h,
-                              p.c0, p.alpha, *fluid.grid.args(), self._all_forces)
+            fluid.dummy_forces(self.start, self.stop, self._all_forces)
             out[:] = self._all_forces[: self.n_nodes]
             if self.ghost_hosts.size:
                 np.add.at(out, self.ghost_hosts, self._all_forces[self.n_nodes:])

@@ -13,6 +13,7 @@ import numpy as np
 from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, FluidMomentumProbe, FrontProbe,
                           ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, SolidPressureProbe,
                           TankForceProbe)
+from .bodies.geometry import nearest_edges, outline_window
 from .fluid.solver import FluidSolver
 from .solid.mesh import MeshError
 from .scene import Scene
@@ -103,6 +104,37 @@ class BodyMotionValue:
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         fx, fy = solver.group_forces()[self.body.group]
         return [float(fx), float(fy), float(self.body.motion.now.vy), self.body.keel_depth(self.still_water_level_m)]
+
+
+@dataclass
+class BodyLoadProbes:
+    """Normal load per unit length that a rigid body receives over windows along its outline [Pa].
+
+    Each water particle's force on the body's dummies (its share of the pair forces at the sampled
+    state; together they are the force that moves the body) goes to the outline point nearest the
+    particle, spread over one particle spacing along the surface: the water next to a window pushes
+    on it, and at a corner the water beside each face pushes on that face. A window reads
+    sum(weights * force . inward normal) / window length; windows that tile the outline add up to the
+    body's force, less the part of it tangential to the surface."""
+
+    columns: list[str]
+    body: object
+    windows: list            # OutlineWindow
+    spacing_m: float
+
+    def __post_init__(self) -> None:
+        self._by_fluid = None
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        s = solver.state
+        if self._by_fluid is None:
+            self._by_fluid = np.empty((s.n_fluid, 2))
+        f = solver.forces_on_dummies_by_fluid(self.body.start, self.body.stop, self._by_fluid)
+        touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
+        k = self.body.motion.now
+        edge, along = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, self.body.vertices)
+        push = f[touching]
+        return [float(w.weights(edge, along, self.spacing_m) @ (push @ w.inward)) / w.length for w in self.windows]
 
 
 @dataclass
@@ -219,10 +251,16 @@ def build_probes(scene: Scene) -> list:
                                           y_m=np.array([p.y_m for p in pressure])))
     for name, body in bodies.items():
         on_body = [p for p in case.probes if isinstance(p, BodyPressureProbe) and p.body == name]
-        if on_body:
-            probes.append(BodyPressureProbes(columns=[p.column for p in on_body], body=body,
-                                             local_x_m=np.array([p.x_m for p in on_body]),
-                                             local_y_m=np.array([p.y_m for p in on_body])))
+        shepard = [p for p in on_body if p.measure == "fluid"]
+        if shepard:
+            probes.append(BodyPressureProbes(columns=[p.column for p in shepard], body=body,
+                                             local_x_m=np.array([p.x_m for p in shepard]),
+                                             local_y_m=np.array([p.y_m for p in shepard])))
+        load = [p for p in on_body if p.measure == "load"]
+        if load:
+            windows = [outline_window(body.vertices, p.x_m, p.y_m, p.window_m or 2.0 * scene.params.h) for p in load]
+            probes.append(BodyLoadProbes(columns=[p.column for p in load], body=body, windows=windows,
+                                         spacing_m=scene.params.dx))
     for p in case.probes:
         if isinstance(p, FrontProbe):
             probes.append(FrontPositionProbe(columns=p.columns))

@@ -5,7 +5,7 @@ the cell list misses no neighbour and each kernel codes the equation its docstri
 import numpy as np
 import pytest
 
-from wcsph_spim.coupling import node_fluid_forces
+from wcsph_spim.fluid.equations import dummy_fluid_forces
 from wcsph_spim.fluid import equations as eq
 from wcsph_spim.fluid.kernel import NORM_2D
 from wcsph_spim.fluid.neighbours import CellGrid
@@ -126,7 +126,7 @@ def test_node_forces_are_the_exact_reaction_of_the_fluid_rates(particles):
     s = particles
     nf, n = s["nf"], s["x"].size
     out = np.zeros((n - nf, 2))
-    node_fluid_forces(nf, n, nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], s["p"], s["mass"], H, C0, ALPHA,
+    dummy_fluid_forces(nf, n, nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], s["p"], s["mass"], H, C0, ALPHA,
                       *s["grid"].args(), out)
     _, _, _, _, _, fx, fy = brute_rates(s, s["p"])
     m = s["mass"]

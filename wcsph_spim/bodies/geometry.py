@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numba import njit
 
@@ -108,3 +110,61 @@ def count_inside_polygon(n_fluid, x, y, vertices, origin_x, origin_y, min_depth)
             if first < 0:
                 first = a
     return count, first
+
+
+def nearest_edges(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For each point, the nearest edge i (vertices i -> i+1) of the polygon and the distance along
+    it from vertex i to the foot of the perpendicular, clipped to the edge [m]."""
+    best = np.full(px.shape, np.inf)
+    edge = np.zeros(px.shape, np.int64)
+    along = np.zeros(px.shape)
+    for i in range(len(vertices)):
+        ax, ay = vertices[i]
+        bx, by = vertices[(i + 1) % len(vertices)]
+        ex, ey = bx - ax, by - ay
+        length = np.hypot(ex, ey)
+        t = np.clip(((px - ax) * ex + (py - ay) * ey) / (length * length), 0.0, 1.0)
+        d = np.hypot(px - (ax + t * ex), py - (ay + t * ey))
+        closer = d < best - 1e-12 * length
+        best = np.where(closer, d, best)
+        edge = np.where(closer, i, edge)
+        along = np.where(closer, t * length, along)
+    return edge, along
+
+
+@dataclass(frozen=True)
+class OutlineWindow:
+    """A stretch [lo, hi] [m] along edge `edge` of a body outline (from its first vertex), with the
+    edge's length and inward unit normal (body coordinates)."""
+
+    edge: int
+    lo: float
+    hi: float
+    edge_length: float
+    inward: np.ndarray
+
+    @property
+    def length(self) -> float:
+        return self.hi - self.lo
+
+    def weights(self, edge: np.ndarray, along: np.ndarray, extent: float) -> np.ndarray:
+        """Share of each point's stretch of the outline inside the window: a point owns `extent`
+        along its nearest edge centred on its foot, clipped to the edge's ends, so that windows
+        tiling the edges share every point's weight of one between them."""
+        lo = np.clip(along - 0.5 * extent, 0.0, self.edge_length)
+        hi = np.clip(along + 0.5 * extent, 0.0, self.edge_length)
+        inside = np.clip(np.minimum(hi, self.hi) - np.maximum(lo, self.lo), 0.0, None)
+        share = np.divide(inside, hi - lo, out=np.zeros_like(inside), where=hi > lo)
+        return np.where(edge == self.edge, share, 0.0)
+
+
+def outline_window(vertices: np.ndarray, px: float, py: float, width: float) -> OutlineWindow:
+    """The window of `width` centred on the foot of the point on its nearest outline edge, clipped
+    to the edge's ends (counter-clockwise outline, body coordinates)."""
+    (edge,), (s0,) = nearest_edges(np.array([px]), np.array([py]), vertices)
+    a = vertices[edge]
+    b = vertices[(edge + 1) % len(vertices)]
+    length = float(np.hypot(*(b - a)))
+    tangent = (b - a) / length
+    inward = np.array([-tangent[1], tangent[0]])     # interior on the left of a counter-clockwise edge
+    return OutlineWindow(int(edge), max(s0 - 0.5 * width, 0.0), min(s0 + 0.5 * width, length), length, inward)

@@ -87,30 +87,38 @@ class DeflectionProbe(ProbeBase):
         return f"{self.name}_deflection_m"
 
 
-class SolidPressureProbe(ProbeBase):
-    """Pressure at a point of an elastic solid's surface [Pa]. `measure: fluid`: the Shepard average
-    of the water within reach of the fluid's wall, half a node spacing outside the nearest boundary
-    segment of the deformed mesh (docs/NUMERICS-notes.md item 18). `measure: load`: the normal fluid
-    load the solid's nodes receive over a window along the surface, per unit length: the pressure
-    the structure feels (item 22)."""
+class SurfacePressureBase(ProbeBase):
+    """What a pressure probe on a body's or a solid's surface reads: `measure: load` (the default) the
+    normal fluid force the surface receives over a window along it, per unit length (the pressure the
+    structure feels: probes that tile a face add up to the force on it; docs/NUMERICS-notes.md item
+    22); `measure: fluid` the Shepard average of the water's pressure near the point."""
 
-    kind: Literal["solid_pressure"]
-    solid: str = Field(description="name of the solid")
-    x_m: float = Field(description="point x on the undeformed surface [m]", ge=-1e3, le=1e3)
-    y_m: float = Field(description="point y on the undeformed surface [m]", ge=-1e3, le=1e3)
-    measure: Literal["fluid", "load"] = Field(
-        "fluid", description="fluid: the water's pressure at the wall; load: the nodal fluid load per unit length")
+    measure: Literal["load", "fluid"] = Field(
+        "load", description="load: the normal fluid load the surface receives per unit length over the window; "
+        "fluid: the Shepard average of the water's pressure near the point")
     window_m: Optional[float] = Field(
         None, description="with measure: load, the window along the surface [m]; default 2 h", gt=0.0, le=10.0)
-    face: Optional[str] = Field(
-        None, description="look for the nearest boundary segment on this face only (e.g. outer_face: where two "
-        "faces meet at the point, as at a keel); default: the whole boundary")
 
     @model_validator(mode="after")
     def _window_only_for_load(self):
         if self.window_m is not None and self.measure != "load":
             raise ValueError(f"window_m = {self.window_m} is only used with measure: load (got measure: {self.measure})")
         return self
+
+
+class SolidPressureProbe(SurfacePressureBase):
+    """Pressure at a point of an elastic solid's surface [Pa]. `measure: load`: the normal fluid load
+    the solid's nodes receive over a window along the deformed surface, per unit length.
+    `measure: fluid`: the Shepard average of the water within reach of the fluid's wall, half a node
+    spacing outside the nearest boundary segment of the deformed mesh (item 18)."""
+
+    kind: Literal["solid_pressure"]
+    solid: str = Field(description="name of the solid")
+    x_m: float = Field(description="point x on the undeformed surface [m]", ge=-1e3, le=1e3)
+    y_m: float = Field(description="point y on the undeformed surface [m]", ge=-1e3, le=1e3)
+    face: Optional[str] = Field(
+        None, description="look for the nearest boundary segment on this face only (e.g. outer_face: where two "
+        "faces meet at the point, as at a keel); default: the whole boundary")
 
     @property
     def column(self) -> str:
@@ -142,8 +150,11 @@ class BodyMotionProbe(ProbeBase):
                 f"{self.name}_velocity_y_m_per_s", f"{self.name}_penetration_m"]
 
 
-class BodyPressureProbe(ProbeBase):
-    """Pressure at a point fixed on a body, moving with it [Pa]."""
+class BodyPressureProbe(SurfacePressureBase):
+    """Pressure at a point fixed on a rigid body, moving with it [Pa]. `measure: load`: the normal
+    force the body's dummy particles receive from the water over a window along the outline edge
+    nearest the point, per unit length. `measure: fluid`: the Shepard average of the water's pressure
+    at the point itself (place it off the surface, in the water)."""
 
     kind: Literal["body_pressure"]
     body: str = Field(description="name of the body the point is fixed on")

@@ -31,7 +31,7 @@ time:
 probes:
   - {kind: deflection, name: mid, solid: plate, x_m: 0.5, y_m: -0.025, direction: [0.0, -1.0]}
   - {kind: kinetic_energy, name: fluid}
-  - {kind: solid_pressure, name: mid_water, solid: plate, x_m: 0.5, y_m: 0.0}                 # the water at the wall
+  - {kind: solid_pressure, name: mid_water, solid: plate, x_m: 0.5, y_m: 0.0, measure: fluid}  # the water at the wall
   - {kind: solid_pressure, name: mid_load, solid: plate, x_m: 0.5, y_m: 0.0, measure: load}   # what the plate receives
 output:
   probe_interval_s: 0.005

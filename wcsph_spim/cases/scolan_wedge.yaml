@@ -35,10 +35,10 @@ discretisation:
 time:
   end_time_s: 0.0025
 probes:
-  - {kind: solid_pressure, name: A, solid: wedge, x_m: 0.0, y_m: 0.0}             # keel, outer surface
+  - {kind: solid_pressure, name: A, solid: wedge, x_m: 0.0, y_m: 0.0, measure: fluid} # keel, outer surface
   - {kind: deflection, name: B, solid: wedge, x_m: 0.29655, y_m: 0.07260,          # right mid-span, mid-surface
      direction: [-0.173648, 0.984808]}                                              # inward normal
-  - {kind: solid_pressure, name: C, solid: wedge, x_m: 0.45, y_m: 0.079348}        # outer surface, x = 0.45 m
+  - {kind: solid_pressure, name: C, solid: wedge, x_m: 0.45, y_m: 0.079348, measure: fluid} # outer surface, x = 0.45 m
   # the same two points measured as the load the plate's nodes receive over a 2h window, per unit length
   # (the pressure the structure feels; the water's first row next to the plate reads higher: VALIDATION.md)
   - {kind: solid_pressure, name: A_load, solid: wedge, x_m: 0.0, y_m: 0.0, measure: load, face: outer_face}

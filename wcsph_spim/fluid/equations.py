@@ -208,6 +208,83 @@ def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h, x0, y0, inv_cell, reach,
         out[i] = sp / sw if sw > 0.0 else 0.0   # no water within reach: dry, gauge pressure 0
 
 
+@njit(cache=True, inline="always")
+def _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, r2max, eps, viscosity, inv_h, grad_norm):
+    """(fx, fy) that fluid particle a exerts on dummy w: minus the pressure and viscous pair force of
+    `fluid_rates` on a from w (the same `pair_momentum_coeff`); zero beyond the support."""
+    dx = x[a] - x[w]
+    dy = y[a] - y[w]
+    r2 = dx * dx + dy * dy
+    if r2 >= r2max or r2 == 0.0:
+        return 0.0, 0.0
+    t = 1.0 - 0.5 * np.sqrt(r2) * inv_h
+    coeff = pair_momentum_coeff(p[a] / (rho[a] * rho[a]), p[w] / (rho[w] * rho[w]),
+                                (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy, rho[a] + rho[w],
+                                1.0 / (r2 + eps), viscosity)
+    s = mass[a] * mass[w] * coeff * grad_norm * t * t * t    # on a from w: -m_a m_w coeff grad_a W_aw
+    return s * dx, s * dy
+
+
+@njit(cache=True, parallel=True)
+def dummy_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
+                       reach, ncx, ncy, cell_of, cell_start, sorted_index, out):
+    """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
+    the pressure and viscous pair terms of `fluid_rates`, gathered on the dummy side, so their sum
+    is minus the group's part of sum_a m_a dv_a/dt."""
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    viscosity = alpha * h * c0
+    inv_h = 1.0 / h
+    grad_norm = -5.0 * NORM_2D / (h * h * h * h)    # grad_a W = grad_norm t^3 r_aw, t = 1 - q/2
+    for w in prange(start, stop):
+        fx = 0.0
+        fy = 0.0
+        c = cell_of[w]
+        if c >= 0:
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
+            for yy in range(y_lo, y_hi):
+                for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
+                    for k in range(cell_start[cc], cell_start[cc + 1]):
+                        a = sorted_index[k]
+                        if a >= n_fluid:
+                            break            # a cell lists its fluid first: only dummies follow
+                        gx, gy = _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, r2max, eps, viscosity,
+                                                 inv_h, grad_norm)
+                        fx += gx
+                        fy += gy
+        out[w - start, 0] = fx
+        out[w - start, 1] = fy
+
+
+@njit(cache=True)
+def fluid_forces_on_dummies(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
+                            reach, ncx, ncy, cell_of, cell_start, sorted_index, out):
+    """The same pair forces gathered by the water particle that exerts them: out[a] = force fluid
+    particle a exerts on the dummies start .. stop-1 [N/m] (zero for water out of their reach).
+    Serial (it scatters); a measurement at sample times, not a step's work."""
+    r2max = 4.0 * h * h
+    eps = 0.01 * h * h
+    viscosity = alpha * h * c0
+    inv_h = 1.0 / h
+    grad_norm = -5.0 * NORM_2D / (h * h * h * h)
+    out[:] = 0.0
+    for w in range(start, stop):
+        c = cell_of[w]
+        if c < 0:
+            continue
+        y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
+        for yy in range(y_lo, y_hi):
+            for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
+                for k in range(cell_start[cc], cell_start[cc + 1]):
+                    a = sorted_index[k]
+                    if a >= n_fluid:
+                        break
+                    gx, gy = _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, r2max, eps, viscosity,
+                                             inv_h, grad_norm)
+                    out[a, 0] += gx
+                    out[a, 1] += gy
+
+
 @njit(cache=True, parallel=True)
 def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, vx, vy, rho):
     """phi = phi^n + dt F, with the position rate the velocity held in (vx, vy) on entry.

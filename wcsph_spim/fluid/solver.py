@@ -126,6 +126,23 @@ class FluidSolver:
         self._build_cell_list()
         self._extremes = None
 
+    def dummy_forces(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
+        """(stop - start, 2) force [N/m] the fluid exerts on each dummy start .. stop-1: its share of
+        the pair forces of the last evaluation's kind, at the present state (the cell list must be
+        current: after an evaluation or a pressure refresh, until the next sort)."""
+        s, p = self.state, self.params
+        eq.dummy_fluid_forces(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h, p.c0, p.alpha,
+                              *self.grid.args(), out)
+        return out
+
+    def forces_on_dummies_by_fluid(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
+        """(n_fluid, 2): the force [N/m] each fluid particle exerts on the dummies start .. stop-1, at
+        the present state (cell list current); they add up to the dummies' `dummy_forces`."""
+        s, p = self.state, self.params
+        eq.fluid_forces_on_dummies(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h, p.c0,
+                                   p.alpha, *self.grid.args(), out)
+        return out
+
     def penetrations(self) -> tuple[int, int]:
         s = self.state
         return eq.count_inside_boxes(s.n_fluid, s.x, s.y, self.solid_boxes)
