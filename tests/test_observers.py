@@ -41,7 +41,7 @@ def test_windows_tiling_the_outline_share_every_points_weight_of_one():
     verts = np.array([[0.0, 0.0], [0.3, 0.17], [0.3, 0.3], [-0.3, 0.3], [-0.3, 0.17]])
     rng = np.random.default_rng(1)
     px, py = rng.uniform(-0.4, 0.4, 300), rng.uniform(-0.1, 0.4, 300)     # in and around the body
-    edge, along = nearest_edges(px, py, verts)
+    edge, along, _ = nearest_edges(px, py, verts)
     total = np.zeros(px.size)
     for i in range(len(verts)):
         a, b = verts[i], verts[(i + 1) % len(verts)]
@@ -67,7 +67,7 @@ def test_load_probes_tiling_the_outline_add_up_to_the_normal_part_of_the_body_fo
     np.testing.assert_allclose(by_fluid.sum(axis=0), solver.group_forces()[body.group], rtol=1e-9)
     np.testing.assert_allclose(on_dummies.sum(axis=0), solver.group_forces()[body.group], rtol=1e-9)
     # and the probes add up to its normal part, each particle's force on the face nearest it
-    edge, _ = nearest_edges(s.x[: s.n_fluid] - body.motion.now.x, s.y[: s.n_fluid] - body.motion.now.y,
+    edge, _, _ = nearest_edges(s.x[: s.n_fluid] - body.motion.now.x, s.y[: s.n_fluid] - body.motion.now.y,
                             body.vertices)
     normal_part = np.zeros(2)
     for e in range(len(body.vertices)):

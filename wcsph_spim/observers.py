@@ -121,18 +121,17 @@ class BodyLoadProbes:
     body: object
     windows: list            # OutlineWindow
     spacing_m: float
+    n_fluid: int
 
     def __post_init__(self) -> None:
-        self._by_fluid = None
+        self._by_fluid = np.empty((self.n_fluid, 2))
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
-        if self._by_fluid is None:
-            self._by_fluid = np.empty((s.n_fluid, 2))
         f = solver.forces_on_dummies_by_fluid(self.body.start, self.body.stop, self._by_fluid)
         touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
         k = self.body.motion.now
-        edge, along = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, self.body.vertices)
+        edge, along, _ = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, self.body.vertices)
         push = f[touching]
         return [float(w.weights(edge, along, self.spacing_m) @ (push @ w.inward)) / w.length for w in self.windows]
 
@@ -260,7 +259,7 @@ def build_probes(scene: Scene) -> list:
         if load:
             windows = [outline_window(body.vertices, p.x_m, p.y_m, p.window_m or 2.0 * scene.params.h) for p in load]
             probes.append(BodyLoadProbes(columns=[p.column for p in load], body=body, windows=windows,
-                                         spacing_m=scene.params.dx))
+                                         spacing_m=scene.params.dx, n_fluid=scene.initial.n_fluid))
     for p in case.probes:
         if isinstance(p, FrontProbe):
             probes.append(FrontPositionProbe(columns=p.columns))

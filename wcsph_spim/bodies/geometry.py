@@ -23,14 +23,7 @@ def point_in_polygon(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> np
 
 def distance_to_boundary(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     """Distance from each point to the nearest polygon edge."""
-    d = np.full(px.shape, np.inf)
-    for i in range(len(vertices)):
-        ax, ay = vertices[i]
-        bx, by = vertices[(i + 1) % len(vertices)]
-        ex, ey = bx - ax, by - ay
-        t = np.clip(((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey), 0.0, 1.0)
-        d = np.minimum(d, np.hypot(px - (ax + t * ex), py - (ay + t * ey)))
-    return d
+    return nearest_edges(px, py, vertices)[2]
 
 
 def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.ndarray, np.ndarray]:
@@ -112,9 +105,10 @@ def count_inside_polygon(n_fluid, x, y, vertices, origin_x, origin_y, min_depth)
     return count, first
 
 
-def nearest_edges(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For each point, the nearest edge i (vertices i -> i+1) of the polygon and the distance along
-    it from vertex i to the foot of the perpendicular, clipped to the edge [m]."""
+def nearest_edges(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> tuple[np.ndarray, ...]:
+    """For each point: the nearest edge i (vertices i -> i+1) of the polygon, the distance along it
+    from vertex i to the foot of the perpendicular (clipped to the edge) [m], and the distance to
+    it [m]. A point as near two edges (a corner's bisector) goes to the first."""
     best = np.full(px.shape, np.inf)
     edge = np.zeros(px.shape, np.int64)
     along = np.zeros(px.shape)
@@ -129,7 +123,7 @@ def nearest_edges(px: np.ndarray, py: np.ndarray, vertices: np.ndarray) -> tuple
         best = np.where(closer, d, best)
         edge = np.where(closer, i, edge)
         along = np.where(closer, t * length, along)
-    return edge, along
+    return edge, along, best
 
 
 @dataclass(frozen=True)
@@ -161,7 +155,7 @@ class OutlineWindow:
 def outline_window(vertices: np.ndarray, px: float, py: float, width: float) -> OutlineWindow:
     """The window of `width` centred on the foot of the point on its nearest outline edge, clipped
     to the edge's ends (counter-clockwise outline, body coordinates)."""
-    (edge,), (s0,) = nearest_edges(np.array([px]), np.array([py]), vertices)
+    (edge,), (s0,), _ = nearest_edges(np.array([px]), np.array([py]), vertices)
     a = vertices[edge]
     b = vertices[(edge + 1) % len(vertices)]
     length = float(np.hypot(*(b - a)))
