@@ -52,7 +52,11 @@ def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.
             candidates.append(a + s[:, None] * t + depth * inward)
     pts = np.concatenate(candidates)
     inside = point_in_polygon(pts[:, 0], pts[:, 1], vertices)
-    inside &= distance_to_boundary(pts[:, 0], pts[:, 1], vertices) >= 0.5 * dx - 1e-9 * dx
+    # half a spacing from every other face, within 5 %: a face's along-face spacing is its length over
+    # a whole number of points, up to a few % off dx, and a 45 deg keel's corner point stands at half
+    # that spacing from the other face (0.498 dx at dx = 0.005, 0.491 at 0.02): without the margin it
+    # was dropped at some dx and kept at others (VALIDATION.md, "Wall pressure")
+    inside &= distance_to_boundary(pts[:, 0], pts[:, 1], vertices) >= 0.475 * dx
     pts = pts[inside]
     # order: nearest the surface first, so corners keep the outer rows
     depth = distance_to_boundary(pts[:, 0], pts[:, 1], vertices)
