@@ -36,11 +36,11 @@ ROOT = Path(__file__).resolve().parents[1]
 SPEED = 6.15
 
 
-def wedge_case(dx: float, deadrise_deg: float = 30.0, n_probes: int = 0, measure: str = "load"):
+def wedge_case(dx: float, deadrise_deg: float = 30.0, n_probes: int = 0, measure: str = "load", extra=()):
     loaded = load_case(ROOT / "cases" / "zhao_wedge.yaml", [
         f"discretisation.dx_m={dx}", "output.field_interval_s=null", "output.probe_interval_s=1.0e-4",
         f"bodies.0.motion={{kind: prescribed, velocity_m_per_s: [0.0, {-SPEED}]}}",
-        f"bodies.0.shape.deadrise_deg={deadrise_deg}"])
+        f"bodies.0.shape.deadrise_deg={deadrise_deg}", *extra])
     case = loaded.case
     shape = case.bodies[0].shape
     beta = math.radians(shape.deadrise_deg)
@@ -144,13 +144,14 @@ def main() -> None:
     ap.add_argument("--out", type=Path)
     ap.add_argument("--analyse-only", action="store_true")
     ap.add_argument("--kernel-sums", action="store_true")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="case override, as in run")
     args = ap.parse_args()
     if args.kernel_sums:
         kernel_sums(args.dx)
         return
     if args.out is None:
         ap.error("--out is required for a run")
-    loaded, probes, beta, t_chine, width = wedge_case(args.dx, n_probes=args.probes, measure=args.measure)
+    loaded, probes, beta, t_chine, width = wedge_case(args.dx, n_probes=args.probes, measure=args.measure, extra=args.set)
     if not args.analyse_only:
         result = run_case(loaded, args.out, overwrite=True)
         print(f"run: {result.summary['status']}, {result.summary['wall_time_s']:.0f} s")
