@@ -59,8 +59,9 @@ class Systems:
         for body in self.bodies:
             body.motion.save_level_n()
 
-    def stage(self, t_n: float, h: float, forces) -> None:
-        self.fluid.update_from_level_n(h)
+    def stage(self, t_n: float, h: float, forces, final: bool = False) -> None:
+        """`final`: the step's last stage (its result is the next step's phi^n)."""
+        self.fluid.update_from_level_n(h, final)
         for body in self.bodies:
             body.motion.advance(t_n, h, forces[body.group])
             body.place(self.fluid.state)
@@ -108,7 +109,7 @@ class PredictorCorrector:
             systems.stage(t_n, 0.5 * dt, forces)       # predictor: phi^n + dt/2 F
             forces = systems.evaluate()               # F(phi^{n+1/2})
             systems.accept(dt, forces)
-            systems.stage(t_n, dt, forces)             # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
+            systems.stage(t_n, dt, forces, final=True)  # phi^{n+1} = phi^n + dt F(phi^{n+1/2})
         return systems.advance_solids(t_n, dt)
 
     def at_sample(self, systems: Systems) -> None:

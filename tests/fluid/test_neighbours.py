@@ -50,3 +50,27 @@ def test_rebuilt_cell_list_equals_a_fresh_one_as_the_particles_move():
         np.testing.assert_array_equal(reused.cell_start, fresh.cell_start)
         np.testing.assert_array_equal(reused.sorted_index, fresh.sorted_index)
         assert reused.live_cells[1] - reused.live_cells[0] < reused.ncx * reused.ncy or spread > 0.5
+
+
+def test_the_cell_list_after_a_sort_is_the_list_of_the_sorted_particles():
+    """`sort_fluid_by_cell` renumbers the cell list instead of building it again: it must be the
+    list a fresh build of the sorted particles gives."""
+    from tests.conftest import CASES
+    from wcsph_spim.case.loader import load_case
+    from wcsph_spim.fluid.solver import FluidSolver
+    from wcsph_spim.scene import build_scene
+
+    scene = build_scene(load_case(CASES / "dam_break.yaml", ["discretisation.dx_m=0.04"]).case)
+    solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes)
+    s = solver.state
+    rng = np.random.default_rng(5)
+    nf = s.n_fluid
+    s.x[:nf] += rng.uniform(-0.5, 0.5, nf) * 0.04          # shuffle the order against the cells
+    s.y[:nf] += rng.uniform(-0.5, 0.5, nf) * 0.04
+    solver.sort_fluid_by_cell()
+    fresh = CellGrid.covering(solver.grid.x0, solver.grid.x_max, solver.grid.y0, solver.grid.y_max,
+                              solver.grid.cell_size, s.n, reach=solver.grid.reach)
+    assert fresh.build(s.x, s.y) == 0
+    np.testing.assert_array_equal(solver.grid.cell_start, fresh.cell_start)
+    np.testing.assert_array_equal(solver.grid.sorted_index, fresh.sorted_index)
+    np.testing.assert_array_equal(solver.grid.cell_of, fresh.cell_of)

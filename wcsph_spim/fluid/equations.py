@@ -286,11 +286,13 @@ def fluid_forces_on_dummies(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h,
 
 
 @njit(cache=True, parallel=True)
-def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, vx, vy, rho):
+def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, vx, vy, rho, keep_as_level_n):
     """phi = phi^n + dt F, with the position rate the velocity held in (vx, vy) on entry.
 
     Predictor (dt/2, rates at n) and final update (dt, rates at n+1/2) of the Monaghan (1989)
     predictor-corrector: phi^{n+1} = 2 phi^{n+1/2} - phi^n = phi^n + dt F(phi^{n+1/2}).
+    `keep_as_level_n`: also write phi^{n+1} into the level-n arrays (the next step's phi^n), which
+    saves the next step its copy.
     """
     for i in prange(n_fluid):
         x[i] = x_n[i] + dt * vx[i]
@@ -298,6 +300,12 @@ def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, v
         vx[i] = vx_n[i] + dt * ax[i]
         vy[i] = vy_n[i] + dt * ay[i]
         rho[i] = rho_n[i] + dt * drho[i]
+        if keep_as_level_n:
+            x_n[i] = x[i]
+            y_n[i] = y[i]
+            vx_n[i] = vx[i]
+            vy_n[i] = vy[i]
+            rho_n[i] = rho[i]
 
 
 @njit(cache=True, parallel=True)

@@ -30,6 +30,7 @@ class FluidSolver:
         self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
         nf = state.n_fluid
         self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
+        self._saved_is_present = False     # the level-n arrays hold the present state (a final update wrote both)
         self.evaluations = 0
         self._kernel_sum_ready = False
         self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
@@ -97,14 +98,19 @@ class FluidSolver:
 
     # -- Monaghan (1989) predictor-corrector -----------------------------------------------
     def save_level_n(self) -> None:
+        if self._saved_is_present:        # the last step's final update kept its result as level n
+            return
         s, nf = self.state, self.state.n_fluid
         for name, arr in self._saved.items():
             np.copyto(arr, getattr(s, name)[:nf])
+        self._saved_is_present = True
 
-    def update_from_level_n(self, dt: float) -> None:
+    def update_from_level_n(self, dt: float, final: bool = False) -> None:
+        """phi = phi^n + dt F; `final`: the step's last update, whose result is the next level n."""
         s, r, n = self.state, self.rates, self._saved
         eq.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
-                        s.x, s.y, s.vx, s.vy, s.rho)
+                        s.x, s.y, s.vx, s.vy, s.rho, final)
+        self._saved_is_present = final
         self._extremes = None
 
     def group_forces(self) -> np.ndarray:
@@ -114,16 +120,20 @@ class FluidSolver:
 
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
-        evaluation move with their particles (an integrator may reuse them), and the cell list is
-        rebuilt for the new order. The order is the cell list's own (a stable counting sort)."""
-        s, r = self.state, self.rates
+        evaluation move with their particles (an integrator may reuse them). The order is the cell
+        list's own (a stable counting sort), so the list of the new order follows without a rebuild:
+        every cell keeps its range, and its k-th fluid entry overall is now particle k."""
+        s, r, g = self.state, self.rates, self.grid
         self._build_cell_list()
         nf = s.n_fluid
-        order = self.grid.sorted_index[self.grid.sorted_index < nf]
+        fluid_entries = g.sorted_index < nf
+        order = g.sorted_index[fluid_entries]
         s.permute_fluid(order)
+        self._saved_is_present = False
         for arr in (r.ax, r.ay, r.drho, r.kernel_sum, r.free_surface, r.group_accel):
             arr[:] = arr[order]
-        self._build_cell_list()
+        g.sorted_index[fluid_entries] = np.arange(nf)
+        g.cell_of[:nf] = g.cell_of[:nf][order]
         self._extremes = None
 
     def dummy_forces(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
