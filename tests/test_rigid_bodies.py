@@ -52,6 +52,21 @@ def test_floating_box_stays_at_rest_with_force_balancing_weight_and_load_probes_
     assert h["side_pressure_Pa"][late].mean() == pytest.approx(1000.0 * G * 0.05, rel=0.02)
 
 
+def face_windows(n_per_face=12, beta=np.radians(30.0), half_breadth=0.25):
+    """body_pressure load windows that tile both faces of the Zhao wedge, keel to chine."""
+    width = half_breadth / np.cos(beta) / n_per_face
+    probes = []
+    for side, sign in (("R", 1.0), ("L", -1.0)):
+        for j in range(n_per_face):
+            s = (j + 0.5) * width
+            probes.append(f"{{kind: body_pressure, name: {side}{j:02d}, body: wedge, x_m: {sign * s * np.cos(beta):.12g}, "
+                          f"y_m: {s * np.sin(beta):.12g}, window_m: {width:.12g}}}")
+    return probes, width
+
+
+FACE_WINDOWS, FACE_WINDOW_WIDTH = face_windows()
+
+
 @pytest.fixture(scope="module")
 def constant_velocity_wedge(tmp_path_factory):
     out = tmp_path_factory.mktemp("wedge")
@@ -62,7 +77,8 @@ def constant_velocity_wedge(tmp_path_factory):
         "output.probe_interval_s=2e-5",
         "bodies.0.motion={kind: prescribed, velocity_m_per_s: [0.0, -6.15]}",
         "probes=[{kind: body_motion, name: body, body: wedge}, {kind: fluid_momentum, name: fluid},"
-        " {kind: impulse, name: on_tank, target: tank}, {kind: impulse, name: on_body, target: wedge}]",
+        " {kind: impulse, name: on_tank, target: tank}, {kind: impulse, name: on_body, target: wedge}, "
+        + ", ".join(FACE_WINDOWS) + "]",
         "references=[]"])
     result = run_case(loaded, out)
     return loaded, result, read_probe_csv(out / "probes.csv")
@@ -102,6 +118,23 @@ def test_fluid_momentum_changes_by_weight_minus_forces_on_body_and_tank(constant
     change_x = h["fluid_momentum_x_kg_m_per_s_per_m"] - h["fluid_momentum_x_kg_m_per_s_per_m"][0]
     expected_x = -h["on_body_impulse_x_N_s_per_m"] - h["on_tank_impulse_x_N_s_per_m"]
     assert np.max(np.abs(change_x - expected_x)) < 0.01 * np.abs(change).max()
+
+
+def test_load_windows_tiling_the_wedge_faces_add_up_to_the_force_on_it(constant_velocity_wedge):
+    """The pressure the probes report is the pressure the body receives: twelve load windows per
+    face, integrated over both faces, give the body's vertical force within the wall-pressure
+    issue's 5 % (mean over 4-12.5 ms; measured 0.969, the rest being the pair forces' part tangential
+    to the faces), where the water's Shepard reading half a spacing off the face adds up to 1.16
+    times it (VALIDATION.md, "Wall pressure")."""
+    _, _, h = constant_velocity_wedge
+    beta = np.radians(30.0)
+    right = sum(h[f"R{j:02d}_pressure_Pa"] for j in range(12))
+    left = sum(h[f"L{j:02d}_pressure_Pa"] for j in range(12))
+    integrated_y = FACE_WINDOW_WIDTH * np.cos(beta) * (right + left)
+    window = (h["time_s"] >= 4e-3) & (h["time_s"] <= 12.5e-3)
+    body = h["body_force_y_N_per_m"][window].mean()
+    assert body > 1e4
+    assert integrated_y[window].mean() == pytest.approx(body, rel=0.05)
 
 
 def test_symmetric_wedge_entry_gives_no_horizontal_impulse(constant_velocity_wedge):
