@@ -110,9 +110,9 @@ class BodyMotionValue:
 class BodyLoadProbes:
     """Normal load per unit length that a rigid body receives over windows along its outline [Pa].
 
-    Each water particle's force on the body's dummies (its share of the pair forces at the sampled
-    state; together they are the force that moves the body) goes to the outline point nearest the
-    particle, spread over one particle spacing along the surface: the water next to a window pushes
+    Each water particle's force on the body's dummies (its share of the pair forces of the last
+    evaluation, the one whose sum moved the body and the `body_motion` probe reports) goes to the
+    outline point nearest the particle, spread over one particle spacing along the surface: the water next to a window pushes
     on it, and at a corner the water beside each face pushes on that face. A window reads
     sum(weights * force . inward normal) / window length; windows that tile the outline add up to the
     body's force, less the part of it tangential to the surface."""
@@ -128,7 +128,7 @@ class BodyLoadProbes:
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
-        f = solver.forces_on_dummies_by_fluid(self.body.start, self.body.stop, self._by_fluid)
+        f = solver.group_forces_by_fluid(self.body.group, self._by_fluid)
         touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
         k = self.body.motion.now
         edge, along, _ = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, self.body.vertices)

@@ -122,24 +122,18 @@ def test_fluid_rates_equal_the_all_pairs_sums(particles):
 
 
 def test_node_forces_are_the_exact_reaction_of_the_fluid_rates(particles):
-    """The coupling's node-side gather is minus what each dummy does to the fluid, pair by pair; and
-    gathered by the fluid particle that exerts it (the rigid body's load probes) the same force."""
+    """The coupling's node-side gather is minus what each dummy does to the fluid, pair by pair."""
     s = particles
     nf, n = s["nf"], s["x"].size
     out = np.zeros((n - nf, 2))
     dummy_fluid_forces(nf, n, nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], s["p"], s["mass"], H, C0, ALPHA,
                        *s["grid"].args(), out)
-    by_fluid = np.zeros((nf, 2))
-    eq.fluid_forces_on_dummies(nf, n, nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], s["p"], s["mass"], H, C0,
-                               ALPHA, *s["grid"].args(), by_fluid)
     _, _, _, _, _, fx, fy = brute_rates(s, s["p"])
     m = s["mass"]
     want_x = -(m[:nf, None] * fx[:nf, nf:]).sum(axis=0)      # reaction on each dummy from every fluid particle
     want_y = -(m[:nf, None] * fy[:nf, nf:]).sum(axis=0)
     close(out[:, 0], want_x)
     close(out[:, 1], want_y)
-    close(by_fluid[:, 0], -(m[:nf, None] * fx[:nf, nf:]).sum(axis=1))
-    close(by_fluid[:, 1], -(m[:nf, None] * fy[:nf, nf:]).sum(axis=1))
     _, _, _, _, group_accel = kernel_rates(s, s["p"])
     for g in range(2):
         in_g = s["group"][nf:] == g

@@ -256,35 +256,6 @@ def dummy_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, 
         out[w - start, 1] = fy
 
 
-@njit(cache=True)
-def fluid_forces_on_dummies(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
-                            reach, ncx, ncy, cell_of, cell_start, sorted_index, out):
-    """The same pair forces gathered by the water particle that exerts them: out[a] = force fluid
-    particle a exerts on the dummies start .. stop-1 [N/m] (zero for water out of their reach).
-    Serial (it scatters); a measurement at sample times, not a step's work."""
-    r2max = 4.0 * h * h
-    eps = 0.01 * h * h
-    viscosity = alpha * h * c0
-    inv_h = 1.0 / h
-    grad_norm = -5.0 * NORM_2D / (h * h * h * h)
-    out[:] = 0.0
-    for w in range(start, stop):
-        c = cell_of[w]
-        if c < 0:
-            continue
-        y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
-        for yy in range(y_lo, y_hi):
-            for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
-                for k in range(cell_start[cc], cell_start[cc + 1]):
-                    a = sorted_index[k]
-                    if a >= n_fluid:
-                        break
-                    gx, gy = _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, r2max, eps, viscosity,
-                                             inv_h, grad_norm)
-                    out[a, 0] += gx
-                    out[a, 1] += gy
-
-
 @njit(cache=True, parallel=True)
 def euler_update(n_fluid, dt, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho, x, y, vx, vy, rho, keep_as_level_n):
     """phi = phi^n + dt F, with the position rate the velocity held in (vx, vy) on entry.

@@ -145,12 +145,11 @@ class FluidSolver:
                               *self.grid.args(), out)
         return out
 
-    def forces_on_dummies_by_fluid(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
-        """(n_fluid, 2): the force [N/m] each fluid particle exerts on the dummies start .. stop-1, at
-        the present state (cell list current); they add up to the dummies' `dummy_forces`."""
-        s, p = self.state, self.params
-        eq.fluid_forces_on_dummies(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h, p.c0,
-                                   p.alpha, *self.grid.args(), out)
+    def group_forces_by_fluid(self, group: int, out: np.ndarray) -> np.ndarray:
+        """(n_fluid, 2): the force [N/m] each fluid particle exerts on dummy group `group` in the last
+        evaluation, -m_a group_accel[a, group]; they add up to `group_forces()[group]`."""
+        nf = self.state.n_fluid
+        np.multiply(self.rates.group_accel[:, group, :], -self.state.mass[:nf, None], out=out)
         return out
 
     def penetrations(self) -> tuple[int, int]:
