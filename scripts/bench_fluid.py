@@ -84,8 +84,9 @@ def main() -> None:
                                                         p.gy, s.dummy_ax, s.dummy_ay, *g.args()),
             "fluid_rates": lambda: eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group,
                                                   p.h, p.c0, p.rho0, p.alpha, p.delta, p.hydrostatic_correction,
-                                                  p.gx, p.gy, *g.args(), r.ax, r.ay, r.drho, r.group_accel,
-                                                  r.kernel_sum, solver._neighbour_pack),
+                                                  p.gx, p.gy, *g.args(), g.live_cells, r.ax, r.ay, r.drho,
+                                                  r.group_accel, r.kernel_sum, solver._neighbour_pack,
+                                                  solver._pair_sums, numba.get_num_threads()),
             "update": lambda: solver.update_from_level_n(1e-9),
             "stable_dt": lambda: solver.stable_dt(cfl),
         }

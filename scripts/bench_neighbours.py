@@ -17,6 +17,7 @@ import argparse
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -157,8 +158,9 @@ def main() -> None:
     dt = solver.stable_dt(loop.cfl)
     cells = best(lambda: solver.grid.build(s.x, s.y))
     rates = best(lambda: eq.fluid_rates(nf, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, h, p.c0, p.rho0,
-                                        p.alpha, p.delta, True, p.gx, p.gy, *solver.grid.args(), r.ax, r.ay, r.drho,
-                                        r.group_accel, r.kernel_sum, solver._neighbour_pack))
+                                        p.alpha, p.delta, True, p.gx, p.gy, *solver.grid.args(), solver.grid.live_cells,
+                                        r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, solver._neighbour_pack,
+                                        solver._pair_sums, numba.get_num_threads()))
     print(f"cell list (cells of h, 5 x 5): build {1e3 * cells:.3f} ms + fluid_rates {1e3 * rates:.3f} ms "
           f"= {1e3 * (cells + rates):.3f} ms per evaluation")
     ax, ay, drho, ks = (np.empty(nf) for _ in range(4))

@@ -1,5 +1,6 @@
 """The delta-SPH term alone (particles at rest, no pressure, no gravity) on a density bump."""
 
+import numba
 import numpy as np
 
 from wcsph_spim.fluid import equations as eq
@@ -26,8 +27,8 @@ def diffusion_rate(x, y, rho, mass, grid, hydrostatic=False, gy=0.0):
     zeros = np.zeros(n)
     drho = np.zeros(n)
     eq.fluid_rates(n, x, y, zeros, zeros, rho, zeros, mass, np.full(n, -1, np.int32), H, C0, RHO0,
-                   0.0, 0.1, hydrostatic, 0.0, gy, *grid.args(), np.zeros(n), np.zeros(n), drho,
-                   np.zeros((n, 1, 2)), np.zeros(n), np.empty((x.size, 8)))
+                   0.0, 0.1, hydrostatic, 0.0, gy, *grid.args(), grid.live_cells, np.zeros(n), np.zeros(n), drho,
+                   np.zeros((n, 1, 2)), np.zeros(n), np.empty((x.size, 8)), np.empty((x.size, 4)), numba.get_num_threads())
     return drho
 
 

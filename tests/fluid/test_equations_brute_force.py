@@ -2,6 +2,7 @@
 particles, no cell list (NUMERICS-notes, 'Where each equation lives'). Agreement to round-off shows
 the cell list misses no neighbour and each kernel codes the equation its docstring states."""
 
+import numba
 import numpy as np
 import pytest
 
@@ -86,13 +87,14 @@ def brute_rates(s, p):
     return ax, ay, drho[:nf], kernel_sum[:nf], group_accel, fx, fy
 
 
-def kernel_rates(s, p):
+def kernel_rates(s, p, n_threads=None):
     nf = s["nf"]
+    n_threads = numba.get_num_threads() if n_threads is None else n_threads
     ax, ay, drho, ks = (np.zeros(nf) for _ in range(4))
     group_accel = np.zeros((nf, 2, 2))
     eq.fluid_rates(nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], p, s["mass"], s["group"], H, C0, RHO0, ALPHA,
-                   DELTA, True, GX, GY, *s["grid"].args(), ax, ay, drho, group_accel, ks,
-                   np.empty((s["x"].size, 8)))
+                   DELTA, True, GX, GY, *s["grid"].args(), s["grid"].live_cells, ax, ay, drho, group_accel, ks,
+                   np.empty((s["x"].size, 8)), np.empty((s["x"].size, 4)), n_threads)
     return ax, ay, drho, ks, group_accel
 
 
@@ -119,6 +121,20 @@ def test_fluid_rates_equal_the_all_pairs_sums(particles):
     for name, a, b in zip(("ax", "ay", "drho", "kernel_sum", "group_accel"), got, want):
         close(a, b)
     assert np.abs(want[4]).max() > 0.0 and np.abs(want[2]).max() > 0.0
+
+
+def test_fluid_rates_are_bitwise_the_same_on_any_number_of_threads(particles):
+    """Each pair adds to both its particles, strip by strip: the order of every sum is fixed."""
+    s = particles
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = kernel_rates(s, s["p"], n_threads=1)
+    finally:
+        numba.set_num_threads(threads)
+    for dealt_to in (threads, 3, 7):
+        for a, b in zip(one, kernel_rates(s, s["p"], n_threads=dealt_to)):
+            np.testing.assert_array_equal(a, b)
 
 
 def test_node_forces_are_the_exact_reaction_of_the_fluid_rates(particles):

@@ -6,6 +6,7 @@ All arrays are allocated once, at construction.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from ..core import FluidParameters, SimulationError
@@ -34,6 +35,7 @@ class FluidSolver:
         self.evaluations = 0
         self._kernel_sum_ready = False
         self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
+        self._pair_sums = np.empty((state.n, 4))
         self._extremes = None       # of the present state and rates; cleared by whatever changes them
         self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
         self._forces_scratch = np.zeros((64, max(n_groups, 1), 2))                  # per-chunk sums
@@ -67,7 +69,8 @@ class FluidSolver:
             self._pressures()
             eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, p.h, p.c0, p.rho0,
                            p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy, *self.grid.args(),
-                           r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, self._neighbour_pack)
+                           self.grid.live_cells, r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum,
+                           self._neighbour_pack, self._pair_sums, numba.get_num_threads())
             self._kernel_sum_ready = True
         self.evaluations += 1
         self._extremes = None
