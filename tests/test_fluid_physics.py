@@ -17,22 +17,30 @@ PEC_SETTLING = bar_not_met(
     "with predict_evaluate_correct the start lattice's rearrangement (peak 0.074 J/m near 2.2 s) has decayed "
     "to 3.1 % of its peak at 5 s (0.75 % with the predictor-corrector; 3.3 / 0.85 % with PEC at CFL 0.1 / "
     "0.05): the settling of this event is dt-sensitive and PEC damps it more slowly (VALIDATION.md, integrators)")
+SHIFTING_COARSE_TANK = bar_not_met(
+    "with fluid.shifting the probe 0.25 m under the surface reads +3.9 % of rho g depth at dx 0.05 (bar 2 %); "
+    "at dx 0.02 every probe is within 2 % (VALIDATION.md, wall pressure: particle shifting)")
 
 
-@pytest.fixture(scope="module", params=["predict_evaluate_correct", "predictor_corrector"])
+@pytest.fixture(scope="module", params=["predict_evaluate_correct", "predictor_corrector",
+                                        "predict_evaluate_correct+shifting"])
 def hydrostatic_run(request, tmp_path_factory):
+    """The still column with each integrator, and with particle shifting (fluid.shifting)."""
     from tests.conftest import CASES
 
     dx = 0.05
+    integrator, _, shifting = request.param.partition("+")
     loaded = load_case(CASES / "hydrostatic_tank.yaml",
                        [f"discretisation.dx_m={dx}", "probes.0.y_m=0.05", "output.field_interval_s=null",
-                        f"time.integrator={request.param}"])
+                        f"time.integrator={integrator}", f"fluid.shifting={'{}' if shifting else 'null'}"])
     result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
     return loaded, result, read_probe_csv(result.out_dir / "probes.csv")
 
 
-def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run):
+def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run, request):
     loaded, result, history = hydrostatic_run
+    if loaded.case.fluid.shifting is not None:
+        request.node.add_marker(SHIFTING_COARSE_TANK)
     assert result.completed
     surface = loaded.case.fluid.blocks[0].y_max_m
     settled = history["time_s"] >= 4.0
@@ -46,7 +54,7 @@ def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run):
 
 def test_hydrostatic_column_comes_to_rest_without_penetration(hydrostatic_run, request):
     loaded, result, history = hydrostatic_run
-    if loaded.case.time.integrator == "predict_evaluate_correct":
+    if loaded.case.time.integrator == "predict_evaluate_correct" and loaded.case.fluid.shifting is None:
         request.node.add_marker(PEC_SETTLING)
     energy = history["fluid_kinetic_energy_J_per_m"]
     # the square start lattice rearranges once (peak near t = 2 s); viscosity then damps it

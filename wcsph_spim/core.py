@@ -19,6 +19,10 @@ class FluidParameters:
     delta: float               # delta-SPH coefficient [-] (0: off)
     hydrostatic_correction: bool
     surface_threshold: float   # <= 0: no free-surface detection
+    shift_cfl: float = 0.0     # particle shifting's CFL factor (0: no shifting)
+    shift_r: float = 0.2
+    shift_exponent: int = 4
+    shift_interior: float = 0.95
 
 
 class SimulationError(RuntimeError):

@@ -60,8 +60,11 @@ class Systems:
             body.motion.save_level_n()
 
     def stage(self, t_n: float, h: float, forces, final: bool = False) -> None:
-        """`final`: the step's last stage (its result is the next step's phi^n)."""
+        """`final`: the step's last stage (its result is the next step's phi^n, shifted if the case
+        asks for particle shifting)."""
         self.fluid.update_from_level_n(h, final)
+        if final:
+            self.fluid.shift_particles()
         for body in self.bodies:
             body.motion.advance(t_n, h, forces[body.group])
             body.place(self.fluid.state)

@@ -109,7 +109,10 @@ def fluid_parameters(case: Case) -> FluidParameters:
         rho0=f.density_kg_per_m3, c0=f.sound_speed_m_per_s, h=d.h_m, dx=d.dx_m, gx=0.0, gy=-f.gravity_m_per_s2,
         alpha=f.artificial_viscosity_alpha, delta=diffusion.delta if diffusion else 0.0,
         hydrostatic_correction=bool(diffusion and diffusion.hydrostatic_correction),
-        surface_threshold=f.free_surface_threshold if f.free_surface_threshold is not None else 0.0)
+        surface_threshold=f.free_surface_threshold if f.free_surface_threshold is not None else 0.0,
+        **({} if f.shifting is None else dict(shift_cfl=case.time.cfl, shift_r=f.shifting.r,
+                                              shift_exponent=f.shifting.exponent,
+                                              shift_interior=f.shifting.interior_kernel_sum)))
 
 
 def water_particles(case: Case) -> tuple[np.ndarray, ...]:

@@ -117,3 +117,25 @@ def test_out_of_range_physics_is_refused_naming_the_field(cases_dir, case, overr
         load_case(cases_dir / case, overrides)
     for w in words:
         assert w in str(exc.value)
+
+
+def test_paper_formulation_steps_with_the_predictor_corrector(cases_dir):
+    default = load_case(cases_dir / "scolan_wedge.yaml").case
+    paper = load_case(cases_dir / "scolan_wedge.yaml", ["fluid.formulation=paper"]).case
+    assert default.time.integrator == "predict_evaluate_correct"
+    assert paper.time.integrator == "predictor_corrector"
+    assert paper.model_dump(exclude={"fluid": {"formulation"}, "time": {"integrator"}}) == \
+        default.model_dump(exclude={"fluid": {"formulation"}, "time": {"integrator"}})
+
+
+@pytest.mark.parametrize("override, words", [
+    ("time.integrator=predict_evaluate_correct", ["fluid.formulation 'paper'", "time.integrator"]),
+    ("fluid.shifting={}", ["fluid.formulation 'paper'", "fluid.shifting"]),
+    ("fluid.formulation=papr", ["fluid.formulation", "'default' or 'paper'"]),
+])
+def test_paper_formulation_refuses_what_the_paper_does_not_do(cases_dir, override, words):
+    extra = [] if "papr" in override else ["fluid.formulation=paper"]
+    with pytest.raises(CaseError) as exc:
+        load_case(cases_dir / "scolan_wedge.yaml", extra + [override])
+    for w in words:
+        assert w in str(exc.value), str(exc.value)

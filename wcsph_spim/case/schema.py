@@ -51,7 +51,25 @@ class DensityDiffusion(Strict):
         True, description="subtract the hydrostatic density difference (Fourtakas et al. 2019)")
 
 
+class Shifting(Strict):
+    """Particle shifting of delta-plus-SPH (Sun et al. 2017): after every step each particle moves by
+    dr = -CFL Ma (2h)^2 sum_b [1 + R (W_ab / W(dx))^n] grad_a W_ab V_b (CFL the case's, Ma = max|v|/c0),
+    the density and velocity carried with it to first order; beside a wall and near the free surface
+    only along them, on the free surface not at all (docs/NUMERICS-notes.md item 26). Off by default:
+    on case 3 it lowers the keel pressure by 15-20 % and doubles the run time (VALIDATION.md)."""
+
+    r: float = Field(0.2, description="anti-clustering coefficient R [-]", ge=0.0, le=1.0)
+    exponent: int = Field(4, description="anti-clustering exponent n [-]", ge=1, le=8)
+    interior_kernel_sum: float = Field(
+        0.95, description="kernel sum at and above which a particle shifts freely; between the free-surface "
+        "threshold and this, only along the surface [-]", ge=0.8, le=1.0)
+
+
 class Fluid(Strict):
+    formulation: Literal["default", "paper"] = Field(
+        "default", description="'paper': the seed paper's method (Shi et al. 2020), for its own comparison: the "
+        "predictor-corrector integrator and no particle shifting, the walls as in the default; 'default': "
+        "what measures best (docs/NUMERICS-notes.md item 27)")
     density_kg_per_m3: float = Field(1000.0, description="reference density rho0 [kg/m^3]", ge=500.0, le=2000.0)
     sound_speed_m_per_s: float = Field(description="artificial sound speed c0 [m/s]", ge=1.0, le=5000.0)
     gravity_m_per_s2: float = Field(9.81, description="gravity magnitude, acting along -y [m/s^2]", ge=0.0, le=100.0)
@@ -59,6 +77,8 @@ class Fluid(Strict):
         0.02, description="Monaghan artificial viscosity alpha [-]", ge=0.0, le=2.0)
     density_diffusion: Optional[DensityDiffusion] = Field(
         default_factory=DensityDiffusion, description="delta-SPH term; null switches it off")
+    shifting: Optional[Shifting] = Field(
+        None, description="particle shifting (delta-plus-SPH); null (the default) switches it off")
     free_surface_threshold: Optional[float] = Field(
         0.8, description="kernel sum below which a particle is on the free surface and gets p = 0 [-]; "
         "null switches detection off", ge=0.5, le=0.99)
@@ -66,6 +86,17 @@ class Fluid(Strict):
         None, description="largest flow speed expected [m/s], for the c0 >= 10 max|v| check; "
         "default sqrt(2 g H) of the tallest water block", gt=0.0, le=1000.0)
     blocks: list[Box] = Field(description="rectangles filled with water at rest", min_length=1)
+
+    @model_validator(mode="after")
+    def _shifting_sees_the_surface(self) -> "Fluid":
+        if self.shifting is None:
+            return self
+        if self.free_surface_threshold is None:
+            raise ValueError("shifting needs free_surface_threshold (it must not move the free surface outward)")
+        if self.shifting.interior_kernel_sum <= self.free_surface_threshold:
+            raise ValueError(f"shifting.interior_kernel_sum = {self.shifting.interior_kernel_sum} must be above "
+                             f"free_surface_threshold = {self.free_surface_threshold}")
+        return self
 
 
 class Tank(Strict):
@@ -207,6 +238,15 @@ class Case(Strict):
             raise ValueError(problem)
         if self.fluid is None:
             return self
+        if self.fluid.formulation == "paper":             # the paper's integrator (its 1.1.2), no shifting
+            if "integrator" in self.time.model_fields_set and self.time.integrator != "predictor_corrector":
+                raise ValueError(f"fluid.formulation 'paper' steps with time.integrator 'predictor_corrector' "
+                                 f"(the paper's), not '{self.time.integrator}': drop time.integrator or use "
+                                 f"fluid.formulation 'default'")
+            if self.fluid.shifting is not None:
+                raise ValueError("fluid.formulation 'paper' has no particle shifting: set fluid.shifting to null "
+                                 "or use fluid.formulation 'default'")
+            self.time.integrator = "predictor_corrector"
         d = self.discretisation
         support = 2.0 * d.h_m
         if d.resolved_wall_layers * d.dx_m < support - 1e-12:

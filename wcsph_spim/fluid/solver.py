@@ -12,6 +12,8 @@ import numpy as np
 from ..core import FluidParameters, SimulationError
 from ..state import FluidRates, ParticleState
 from . import equations as eq
+from . import particle_passes as passes
+from .shifting import shifting_displacements
 from .neighbours import CellGrid
 
 # cells of size h visited 2 around a particle's (5 x 5) instead of 2h and 1 (3 x 3): 25 h^2 of
@@ -39,6 +41,7 @@ class FluidSolver:
         self._extremes = None       # of the present state and rates; cleared by whatever changes them
         self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
         self._forces_scratch = np.zeros((64, max(n_groups, 1), 2))                  # per-chunk sums
+        self._shift = np.zeros((nf, 5)) if params.shift_cfl > 0.0 else None
 
     # -- one rate evaluation: three gather passes ------------------------------------------
     def _build_cell_list(self) -> None:
@@ -86,7 +89,7 @@ class FluidSolver:
         """(max |v|, max |a|, max |rho-rho0|/rho0 off the free surface, the same for all, first bad)."""
         if self._extremes is None:        # the guard and the next step's dt read the same state
             s, r = self.state, self.rates
-            self._extremes = eq.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0,
+            self._extremes = passes.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0,
                                                r.free_surface, *self._extremes_scratch)
         return self._extremes
 
@@ -111,15 +114,36 @@ class FluidSolver:
     def update_from_level_n(self, dt: float, final: bool = False) -> None:
         """phi = phi^n + dt F; `final`: the step's last update, whose result is the next level n."""
         s, r, n = self.state, self.rates, self._saved
-        eq.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
+        passes.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
                         s.x, s.y, s.vx, s.vy, s.rho, final)
         self._saved_is_present = final
+        self._extremes = None
+
+    def shift_particles(self) -> None:
+        """delta-plus-SPH shifting (`shifting_displacements`) of the present state, when the case
+        asks for it, on a fresh cell list with the last evaluation's kernel sums: positions, and the
+        density and velocity they carry to first order. The level-n copy, if it holds the present
+        state, moves too."""
+        if self._shift is None:
+            return
+        s, r, p = self.state, self.rates, self.params
+        vmax = self.extremes()[0]
+        self._build_cell_list()
+        shifting_displacements(s.n_fluid, s.x, s.y, s.vx, s.vy, s.mass, s.rho, r.kernel_sum, p.h, p.dx,
+                                  p.shift_cfl * vmax / p.c0,
+                                  p.shift_r, p.shift_exponent, p.surface_threshold, p.shift_interior,
+                                  *self.grid.args(), self._shift)
+        nf = s.n_fluid
+        for j, name in enumerate(("x", "y", "rho", "vx", "vy")):
+            getattr(s, name)[:nf] += self._shift[:, j]
+            if self._saved_is_present:
+                np.copyto(self._saved[name], getattr(s, name)[:nf])
         self._extremes = None
 
     def group_forces(self) -> np.ndarray:
         """(n_groups, 2) force [N/m] that the fluid exerts on each dummy group, as the exact
         reaction of the pairwise forces the group exerts on the fluid."""
-        return eq.group_forces(self.state.n_fluid, self.state.mass, self.rates.group_accel, self._forces_scratch)
+        return passes.group_forces(self.state.n_fluid, self.state.mass, self.rates.group_accel, self._forces_scratch)
 
     def sort_fluid_by_cell(self) -> None:
         """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
@@ -157,7 +181,7 @@ class FluidSolver:
 
     def penetrations(self) -> tuple[int, int]:
         s = self.state
-        return eq.count_inside_boxes(s.n_fluid, s.x, s.y, self.solid_boxes)
+        return passes.count_inside_boxes(s.n_fluid, s.x, s.y, self.solid_boxes)
 
     def probe_pressure(self, px: np.ndarray, py: np.ndarray, out: np.ndarray) -> None:
         """Shepard fluid pressure at points; the cell list must be current (after evaluate)."""

@@ -1,0 +1,103 @@
+"""Particle shifting of delta-plus-SPH (Sun et al. 2017), the case option `fluid.shifting`
+(docs/NUMERICS-notes.md item 26). Off by default; measured in VALIDATION.md, "Wall pressure"."""
+
+import numpy as np
+from numba import njit, prange
+
+from .kernel import NORM_2D, wendland_w
+from .neighbours import particle_cells
+
+
+@njit(cache=True, parallel=True)
+def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0, strength, r_coeff, exponent,
+                           surface_threshold, interior, reach, ncx, ncy, cell_of, cell_start, sorted_index,
+                           out):
+    """Particle shifting of delta-plus-SPH (Sun et al. 2017, eq. 13):
+    dr_a = -strength (2h)^2 sum_b [1 + R (W_ab / W(dx0))^n] grad_a W_ab V_b, strength = CFL Ma,
+    over the water. A particle whose kernel sum is below `surface_threshold` (on the free surface)
+    does not move; between it and `interior` (near the surface) only the part along the surface is
+    kept, the surface normal being -grad(kernel sum) / |grad(kernel sum)| (the kernel sum stands for
+    Sun et al.'s lambda). Beside a wall only the part along the wall is kept, its normal the dummies'
+    part of grad(kernel sum): with the dummies in the sum the water gathered at the walls and in the
+    corners of a still tank (bottom pressure 5 % low), without them and unprojected it entered the
+    walls (VALIDATION.md, "Wall pressure").
+    out[a] = (dx, dy, d rho, d vx, d vy): the displacement and the first-order change of density and
+    velocity it carries, grad(phi) . dr with grad(phi)_a = sum_b (phi_b - phi_a) grad_a W_ab V_b (density
+    over fluid and dummies, whose Adami density continues the hydrostatic field; velocity over the
+    fluid), so that a shifted particle takes the field of the place it moves to."""
+    r2max = 4.0 * h * h
+    inv_h = 1.0 / h
+    grad_norm = -5.0 * NORM_2D / (h * h * h * h)
+    w_ref = wendland_w(dx0, h)
+    scale = -strength * 4.0 * h * h
+    for a in prange(n_fluid):
+        for j in range(5):
+            out[a, j] = 0.0
+        if kernel_sum[a] < surface_threshold:
+            continue
+        sx = 0.0
+        sy = 0.0
+        nx = 0.0
+        ny = 0.0
+        grx = 0.0
+        gry = 0.0
+        wx = 0.0
+        wy = 0.0
+        guxx = 0.0
+        guxy = 0.0
+        guyx = 0.0
+        guyy = 0.0
+        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach, ncx, ncy)
+        for yy in range(y_lo, y_hi):
+            for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
+                b = sorted_index[k]
+                if b == a:
+                    continue
+                ddx = x[a] - x[b]
+                ddy = y[a] - y[b]
+                r2 = ddx * ddx + ddy * ddy
+                if r2 >= r2max or r2 == 0.0:
+                    continue
+                q = np.sqrt(r2) * inv_h
+                t = 1.0 - 0.5 * q
+                vol = mass[b] / rho[b]
+                g = grad_norm * t * t * t * vol
+                w_ratio = NORM_2D / (h * h) * t * t * t * t * (2.0 * q + 1.0) / w_ref
+                nx += g * ddx
+                ny += g * ddy
+                if b >= n_fluid:         # a wall: its part of the kernel gradient gives its normal
+                    wx += g * ddx
+                    wy += g * ddy
+                    continue
+                f = g * (1.0 + r_coeff * w_ratio ** exponent)
+                sx += f * ddx
+                sy += f * ddy
+                grx += (rho[b] - rho[a]) * g * ddx
+                gry += (rho[b] - rho[a]) * g * ddy
+                if b < n_fluid:
+                    guxx += (vx[b] - vx[a]) * g * ddx
+                    guxy += (vx[b] - vx[a]) * g * ddy
+                    guyx += (vy[b] - vy[a]) * g * ddx
+                    guyy += (vy[b] - vy[a]) * g * ddy
+        dxa = scale * sx
+        dya = scale * sy
+        if kernel_sum[a] < interior:
+            norm = np.sqrt(nx * nx + ny * ny)
+            if norm > 0.0:
+                nx = -nx / norm                  # outward: the kernel sum falls towards the surface
+                ny = -ny / norm
+                along = dxa * nx + dya * ny
+                dxa -= along * nx
+                dya -= along * ny
+        norm = np.sqrt(wx * wx + wy * wy)
+        if norm > 0.0:                           # beside a wall: only along it
+            wx /= norm
+            wy /= norm
+            along = dxa * wx + dya * wy
+            dxa -= along * wx
+            dya -= along * wy
+        out[a, 0] = dxa
+        out[a, 1] = dya
+        out[a, 2] = grx * dxa + gry * dya
+        out[a, 3] = guxx * dxa + guxy * dya
+        out[a, 4] = guyx * dxa + guyy * dya
