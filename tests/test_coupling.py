@@ -169,3 +169,40 @@ def test_coarse_elastic_wedge_keel_pressure_is_4_to_12_MPa_after_0p2_ms(tmp_path
     # (node_dummy_volumes) it dipped to 2.2 MPa at 0.2 ms and held 4.6-6.6 MPa
     keel = coarse_wedge(tmp_path, 0.02)
     assert keel.min() > 4e6 and keel.max() < 12e6, (keel.min(), keel.max())
+
+
+@pytest.mark.parametrize("integrator", ["predict_evaluate_correct", "predictor_corrector"])
+def test_the_midpoint_evaluation_sees_the_elastic_wall_at_the_midpoint(integrator):
+    """The predictor stage puts the fluid at t_n + dt/2; the solid's nodes go there too (at their
+    velocity), so the evaluation whose rates move the fluid and load the solid sees both at one time."""
+    from wcsph_spim.integrators import INTEGRATORS
+    from wcsph_spim.runner import _build
+    from wcsph_spim.timeloop import TimeLoop
+
+    loaded = load_case(CASES / "scolan_wedge.yaml", ["discretisation.dx_m=0.04", f"time.integrator={integrator}"])
+    scene, _, solver = _build(loaded)
+    elastic = scene.elastic[0]
+    nodes = slice(elastic.start, elastic.start + elastic.n_nodes)
+    seen = []                                 # (dummy y - node y) / node vy at each evaluation
+    evaluate = solver.evaluate
+
+    def recording_evaluate():
+        pos, v = elastic.body.solver.positions(), elastic.body.solver.v
+        seen.append((solver.state.y[nodes] - pos[:, 1]) / v[:, 1])
+        evaluate()
+
+    solver.evaluate = recording_evaluate
+    steps = []
+    integ = INTEGRATORS[integrator]()
+    step = integ.step
+    integ.step = lambda systems, t_n, dt: (steps.append(dt), step(systems, t_n, dt))[1]
+    loop = TimeLoop(solver=solver, end_time_s=3e-5, cfl=0.25, fixed_dt_s=None, sample_interval_s=1.0,
+                    elastic=scene.elastic, integrator=integ)
+    loop.run()
+    assert len(steps) >= 3 and all(np.abs(elastic.body.solver.v[:, 1]) > 1.0)
+    ahead = [float(np.median(s)) for s in seen]
+    for s, a in zip(seen, ahead):
+        np.testing.assert_allclose(s, a, atol=1e-12)          # every node the same time ahead
+    midpoints = [a for a in ahead if a > 0.0]
+    np.testing.assert_allclose(midpoints, 0.5 * np.array(steps[-len(midpoints):]), rtol=1e-9)
+    assert len(midpoints) == len(steps)                       # one midpoint evaluation a step

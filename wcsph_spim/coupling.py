@@ -139,8 +139,10 @@ class ElasticBody:
     def name(self) -> str:
         return self.body.name
 
-    def place(self, state: ParticleState) -> None:
-        """Node positions and velocities -> dummy particles. Their acceleration in the Adami term
+    def place(self, state: ParticleState, ahead_s: float = 0.0) -> None:
+        """Node positions and velocities -> dummy particles, the positions `ahead_s` seconds ahead of
+        the solid's present state at its present velocity (the fluid's predictor stage places them at
+        the time of the evaluation that follows). Their acceleration in the Adami term
         (g - a_w) is the carrier's rigid one (zero: carriers move at constant velocity), not the
         deformation's: feeding the nodes' own acceleration back made the hydrostatic plate (plate
         135 kg/m^2 under 2000 kg/m^2 of water) unstable within 40-75 steps, whether taken from the
@@ -148,6 +150,8 @@ class ElasticBody:
         (docs/NUMERICS-notes.md, item 15)."""
         s = self.body.solver
         pos = s.positions()
+        if ahead_s:
+            pos = pos + ahead_s * s.v
         sl = slice(self.start, self.start + self.n_nodes)
         state.x[sl] = pos[:, 0]
         state.y[sl] = pos[:, 1]

@@ -68,6 +68,9 @@ class Systems:
         for body in self.bodies:
             body.motion.advance(t_n, h, forces[body.group])
             body.place(self.fluid.state)
+        if not final:                  # the evaluation after this stage sees the solids at t_n + h
+            for e in self.elastic:
+                e.place(self.fluid.state, ahead_s=h)
         self.rates_current = False
 
     def evaluate(self):
