@@ -17,7 +17,6 @@ import argparse
 import time
 from pathlib import Path
 
-import numba
 import numpy as np
 from numba import njit, prange
 
@@ -34,11 +33,11 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 @njit(cache=True, parallel=True)
-def count_within(n_fluid, x, y, radius, reach, ncx, ncy, cell_of, cell_start, sorted_index, counts):
+def count_within(n_fluid, x, y, radius, reach_of, ncx, ncy, cell_of, cell_start, sorted_index, counts):
     r2max = radius * radius
     for a in prange(n_fluid):
         k_count = 0
-        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach, ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach_of[a], ncx, ncy)
         for yy in range(y_lo, y_hi):
             for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 b = sorted_index[k]
@@ -50,11 +49,11 @@ def count_within(n_fluid, x, y, radius, reach, ncx, ncy, cell_of, cell_start, so
 
 
 @njit(cache=True, parallel=True)
-def fill_within(n_fluid, x, y, radius, reach, ncx, ncy, cell_of, cell_start, sorted_index, start, nbr):
+def fill_within(n_fluid, x, y, radius, reach_of, ncx, ncy, cell_of, cell_start, sorted_index, start, nbr):
     r2max = radius * radius
     for a in prange(n_fluid):
         j = start[a]
-        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach, ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach_of[a], ncx, ncy)
         for yy in range(y_lo, y_hi):
             for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 b = sorted_index[k]
@@ -157,10 +156,7 @@ def main() -> None:
     vmax = solver.extremes()[0]
     dt = solver.stable_dt(loop.cfl)
     cells = best(lambda: solver.grid.build(s.x, s.y))
-    rates = best(lambda: eq.fluid_rates(nf, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, h, p.c0, p.rho0,
-                                        p.alpha, p.delta, True, p.gx, p.gy, *solver.grid.args(), solver.grid.live_cells,
-                                        r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, solver._neighbour_pack,
-                                        solver._pair_sums, numba.get_num_threads()))
+    rates = best(solver.pair_rates)
     print(f"cell list (cells of h, 5 x 5): build {1e3 * cells:.3f} ms + fluid_rates {1e3 * rates:.3f} ms "
           f"= {1e3 * (cells + rates):.3f} ms per evaluation")
     ax, ay, drho, ks = (np.empty(nf) for _ in range(4))

@@ -70,8 +70,8 @@ def main() -> None:
             vx, vy = np.ascontiguousarray(vel[:, 0]), np.ascontiguousarray(vel[:, 1])
             rho, p = g["density_kg_per_m3"][:].copy(), g["pressure_Pa"][:].copy()
             grid.build(x, y)
-            dummy_fluid_forces(body.start, body.stop, nf, x, y, vx, vy, rho, p, mass, params.h, params.c0,
-                              params.alpha, *grid.args(), loads)
+            dummy_fluid_forces(body.start, body.stop, nf, x, y, vx, vy, rho, p, mass, np.full(x.size, params.h),
+                              params.h, params.c0, params.alpha, *grid.args(), loads)
             nx, ny = x[body.start:body.stop], y[body.start:body.stop]
             normal = loads @ inward
             right = nx > 0.0
@@ -81,8 +81,8 @@ def main() -> None:
             # the fluid's wall: s/2 outside the lowest node near the bin centre, along the outward normal
             wall = np.array([[c, ny[right & (np.abs(nx - c) < s)].min()] for c in centres]) - 0.5 * s * inward
             probe = np.zeros(centres.size)
-            eq.shepard_fluid_pressure(wall[:, 0].copy(), wall[:, 1].copy(), nf, x, y, p, params.h, *grid.point_args(),
-                                      probe)
+            eq.shepard_fluid_pressure(wall[:, 0].copy(), wall[:, 1].copy(), np.full(centres.size, params.h), nf, x, y,
+                                      p, *grid.point_args(), probe)
             th = np.array([np.interp(t, t_theory, theory.columns[f"Q{i}_pressure_Pa"]) for i in range(points.size)])
             th = th.reshape(centres.size, samples.size).mean(axis=1)
             print(f"t = {t * 1e3:.2f} ms   bins from x = 0 by {args.bin:g} m   "

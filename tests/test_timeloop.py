@@ -25,7 +25,7 @@ X_EQ, Y_EQ = 0.5, 2.0
 def oscillators(dt: float, integrator: str, end_s: float = 0.8):
     state = ParticleState(x=np.array([X_EQ + 0.1, 0.0]), y=np.array([0.5, Y_EQ]), vx=np.zeros(2), vy=np.zeros(2),
                           rho=np.full(2, 1000.0), p=np.zeros(2), mass=np.array([1.0, 1.0]),
-                          group=np.array([-1, 1], np.int32), n_fluid=1)
+                          group=np.array([-1, 1], np.int32), n_fluid=1, h=np.full(2, 0.01))
     params = FluidParameters(rho0=1000.0, c0=10.0, h=0.01, dx=0.01, gx=0.0, gy=-G, alpha=0.0, delta=0.0,
                              hydrostatic_correction=False, surface_threshold=0.0)
     solver = FluidSolver(params, state, 2, (-1.0, 1.0, -1.0, 4.0), np.zeros((0, 4)))

@@ -26,12 +26,13 @@ class PointPressureProbes:
     columns: list[str]
     x_m: np.ndarray
     y_m: np.ndarray
+    h_m: np.ndarray          # each point's kernel: the smoothing length of the water there
 
     def __post_init__(self) -> None:
         self._out = np.empty(self.x_m.size)
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        solver.probe_pressure(self.x_m, self.y_m, self._out)
+        solver.probe_pressure(self.x_m, self.y_m, self.h_m, self._out)
         return self._out.tolist()
 
 
@@ -144,13 +145,14 @@ class BodyPressureProbes:
     body: object
     local_x_m: np.ndarray
     local_y_m: np.ndarray
+    h_m: np.ndarray          # the kernel of the water at the body (that of its dummies)
 
     def __post_init__(self) -> None:
         self._out = np.empty(self.local_x_m.size)
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         k = self.body.motion.now
-        solver.probe_pressure(self.local_x_m + k.x, self.local_y_m + k.y, self._out)
+        solver.probe_pressure(self.local_x_m + k.x, self.local_y_m + k.y, self.h_m, self._out)
         return self._out.tolist()
 
 
@@ -180,6 +182,7 @@ class SolidPressureValue:
     elastic: object
     nodes: np.ndarray        # the segment's two nodes, the solid on their left
     weights: np.ndarray
+    h_m: np.ndarray          # (1,): the kernel of the water at the solid (that of its node dummies)
 
     def __post_init__(self) -> None:
         self._offset = 0.5 * self.elastic.body.node_spacing
@@ -191,7 +194,7 @@ class SolidPressureValue:
         outward = np.array([e[1], -e[0]]) / np.hypot(*e)
         point = self.weights @ xy + self._offset * outward
         self._x[0], self._y[0] = point
-        solver.probe_pressure(self._x, self._y, self._out)
+        solver.probe_pressure(self._x, self._y, self.h_m, self._out)
         return [float(self._out[0])]
 
 
@@ -245,21 +248,24 @@ def build_probes(scene: Scene) -> list:
     probes: list = []
     pressure = [p for p in case.probes if isinstance(p, PressureProbe)]
     if pressure:
-        probes.append(PointPressureProbes(columns=[p.column for p in pressure],
-                                          x_m=np.array([p.x_m for p in pressure]),
-                                          y_m=np.array([p.y_m for p in pressure])))
+        px, py = np.array([p.x_m for p in pressure]), np.array([p.y_m for p in pressure])
+        probes.append(PointPressureProbes(columns=[p.column for p in pressure], x_m=px, y_m=py,
+                                          h_m=scene.h_at(px, py)))
     for name, body in bodies.items():
         on_body = [p for p in case.probes if isinstance(p, BodyPressureProbe) and p.body == name]
+        body_h = float(scene.initial.h[body.start])
         shepard = [p for p in on_body if p.measure == "fluid"]
         if shepard:
             probes.append(BodyPressureProbes(columns=[p.column for p in shepard], body=body,
                                              local_x_m=np.array([p.x_m for p in shepard]),
-                                             local_y_m=np.array([p.y_m for p in shepard])))
+                                             local_y_m=np.array([p.y_m for p in shepard]),
+                                             h_m=np.full(len(shepard), body_h)))
         load = [p for p in on_body if p.measure == "load"]
         if load:
-            windows = [outline_window(body.vertices, p.x_m, p.y_m, p.window_m or 2.0 * scene.params.h) for p in load]
+            windows = [outline_window(body.vertices, p.x_m, p.y_m, p.window_m or 2.0 * body_h) for p in load]
             probes.append(BodyLoadProbes(columns=[p.column for p in load], body=body, windows=windows,
-                                         spacing_m=scene.params.dx, n_fluid=scene.initial.n_fluid))
+                                         spacing_m=body_h / case.discretisation.smoothing_length_ratio,
+                                         n_fluid=scene.initial.n_fluid))
     for p in case.probes:
         if isinstance(p, FrontProbe):
             probes.append(FrontPositionProbe(columns=p.columns))
@@ -283,14 +289,15 @@ def build_probes(scene: Scene) -> list:
                                           direction=direction / np.linalg.norm(direction)))
         elif isinstance(p, SolidPressureProbe) and p.measure == "load":
             e = elastic[p.solid]
-            width = p.window_m or 2.0 * scene.params.h
+            width = p.window_m or 2.0 * float(scene.initial.h[e.start])
             segment, nodes, weights, length = e.body.surface_window(p.x_m, p.y_m, width, face_segments(e, p.face))
             probes.append(SolidLoadValue(columns=p.columns, elastic=e, segment=segment, nodes=nodes,
                                          weights=weights, length_m=length))
         elif isinstance(p, SolidPressureProbe):
             e = elastic[p.solid]
             nodes, weights = e.body.surface_point(p.x_m, p.y_m, face_segments(e, p.face))
-            probes.append(SolidPressureValue(columns=p.columns, elastic=e, nodes=nodes, weights=weights))
+            probes.append(SolidPressureValue(columns=p.columns, elastic=e, nodes=nodes, weights=weights,
+                                             h_m=np.full(1, float(scene.initial.h[e.start]))))
         elif isinstance(p, SolidEnergyProbe):
             probes.append(SolidEnergyValue(columns=p.columns, body=solids[p.solid]))
     return probes

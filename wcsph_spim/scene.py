@@ -21,6 +21,7 @@ from .solid.body import SolidBody
 from .solid.mesh import MeshError
 from .core import FluidParameters
 from .io.tables import read_reference_csv
+from .resolution import Resolution
 from .state import ParticleState
 from .coupling import ElasticBody, node_dummy_volumes
 
@@ -39,6 +40,11 @@ class Scene:
     first_contact_s: float             # simulated time at which the first body touches the water
     solids: list[SolidBody]            # solids alone (no fluid): advanced with their own loads
     elastic: list = None               # ElasticBody: solids coupled with the fluid
+    resolution: Resolution | None = None   # the water's spacing field (uniform unless refined)
+
+    def h_at(self, x, y) -> np.ndarray:
+        """Smoothing length [m] of the water at points (a probe's kernel)."""
+        return self.resolution.h_at(x, y)
 
 
 def lattice(x_min: float, x_max: float, y_min: float, y_max: float, dx: float) -> tuple[np.ndarray, np.ndarray]:
@@ -98,7 +104,7 @@ def build_scene(case: Case, case_dir: Path | None = None) -> Scene:
     solids = [SolidBody.build(spec, case.discretisation.dx_m, case_dir, level) for spec in case.solids]
     if case.fluid is None:
         return Scene(case=case, params=None, initial=None, group_names=[], solid_boxes=None, domain=None,
-                     bodies=[], first_contact_s=0.0, solids=solids, elastic=[])
+                     bodies=[], first_contact_s=0.0, solids=solids, elastic=[], resolution=None)
     return build_fluid_scene(case, case_dir, solids)
 
 
@@ -115,48 +121,55 @@ def fluid_parameters(case: Case) -> FluidParameters:
                                               shift_interior=f.shifting.interior_kernel_sum)))
 
 
-def water_particles(case: Case) -> tuple[np.ndarray, ...]:
-    """(x, y, rho, p) of the water blocks on the lattice, at rest with hydrostatic density."""
+def water_particles(case: Case, resolution: Resolution) -> tuple[np.ndarray, ...]:
+    """(x, y, rho, p, spacing) of the water blocks on the (graded) lattice, at rest with hydrostatic
+    density."""
     f, dx = case.fluid, case.discretisation.dx_m
     rho0, c0, g = f.density_kg_per_m3, f.sound_speed_m_per_s, f.gravity_m_per_s2
-    fx, fy, frho, fp = [], [], [], []
+    fx, fy, frho, fp, fs = [], [], [], [], []
     for block in f.blocks:
-        bx, by = lattice(block.x_min_m, block.x_max_m, block.y_min_m, block.y_max_m, dx)
+        if resolution.uniform:
+            bx, by = lattice(block.x_min_m, block.x_max_m, block.y_min_m, block.y_max_m, dx)
+            bs = np.full(bx.size, dx)
+        else:
+            bx, by, bs = resolution.lattice(block.x_min_m, block.x_max_m, block.y_min_m, block.y_max_m)
         depth = block.y_max_m - by
         fx.append(bx)
         fy.append(by)
+        fs.append(bs)
         fp.append(rho0 * g * depth)                      # hydrostatic start, p = rho0 g depth
         frho.append(rho0 + rho0 * g * depth / c0 ** 2)   # inverse of p = c0^2 (rho - rho0)
-    return tuple(np.concatenate(a) for a in (fx, fy, frho, fp))
+    return tuple(np.concatenate(a) for a in (fx, fy, frho, fp, fs))
 
 
-def carve_bodies(case: Case, water: tuple[np.ndarray, ...]):
-    """Rigid bodies' body-fitted dummy layers (docs/NUMERICS-notes.md item 9), and the water with
-    what lies inside a body, or closer than dx/2 to its surface, removed."""
+def carve_bodies(case: Case, water: tuple[np.ndarray, ...], resolution: Resolution):
+    """Rigid bodies' body-fitted dummy layers (docs/NUMERICS-notes.md item 9) at the water's spacing
+    where the body starts, and the water with what lies inside a body, or closer than half its
+    spacing to its surface, removed."""
     d = case.discretisation
-    dx = d.dx_m
     level = case.still_water_level_m
     parts = []
     for body in case.bodies:
         verts = np.array(body.body_vertices(), dtype=np.float64)
         x0, y0 = body.x_m, level + body.start_gap_m - body.lowest_y()
         world = verts + [x0, y0]
+        dx = float(resolution.spacing_at(world[:, 0], world[:, 1]).min())
         lx, ly = body_fitted_shell(verts, dx, d.resolved_wall_layers)
         keep = ~point_in_polygon(water[0], water[1], world)
-        keep &= distance_to_boundary(water[0], water[1], world) >= 0.5 * dx - 1e-9
+        keep &= distance_to_boundary(water[0], water[1], world) >= 0.5 * water[4] - 1e-9
         water = tuple(a[keep] for a in water)
-        parts.append((body, verts, x0, y0, lx, ly))
+        parts.append((body, verts, x0, y0, lx, ly, dx))
     return parts, water
 
 
-def carve_solids(solids: list[SolidBody], dx: float, water: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+def carve_solids(solids: list[SolidBody], water: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
     """Elastic solids: their mesh nodes are dummy particles, each standing for a cell of size s, so
     the fluid's wall lies s/2 outside the boundary nodes; water inside a solid, or closer than
-    (s + dx)/2 to a node, is removed."""
+    (s + dx)/2 to a node (dx the particle's spacing), is removed."""
     for solid in solids:
-        reach = 0.5 * (solid.node_spacing + dx) * (1.0 - 1e-6)
-        near, _ = cKDTree(solid.mesh.nodes).query(np.column_stack(water[:2]), distance_upper_bound=reach)
-        keep = ~np.isfinite(near) & ~inside_mesh(water[0], water[1], solid.mesh)
+        near, _ = cKDTree(solid.mesh.nodes).query(np.column_stack(water[:2]))
+        keep = (near >= 0.5 * (solid.node_spacing + water[4]) * (1.0 - 1e-6)) & \
+            ~inside_mesh(water[0], water[1], solid.mesh)
         water = tuple(a[keep] for a in water)
     return water
 
@@ -203,21 +216,25 @@ def walls_and_domain(case: Case, h: float):
 def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]) -> Scene:
     params = fluid_parameters(case)
     dx, rho0 = params.dx, params.rho0
-    body_parts, water = carve_bodies(case, water_particles(case))
-    fx, fy, frho, fp = carve_solids(solids, dx, water)
+    d = case.discretisation
+    resolution = Resolution.build(dx, d.smoothing_length_ratio, d.refinement)
+    body_parts, water = carve_bodies(case, water_particles(case, resolution), resolution)
+    fx, fy, frho, fp, fspacing = carve_solids(solids, water)
 
     # particle order: fluid, tank walls (group 0), each rigid body, each elastic solid (+ its ghosts)
     wx, wy = tank_dummies(case)
     n_fluid = fx.size
     xs, ys, groups = [fx, wx], [fy, wy], [np.full(n_fluid, -1, np.int32), np.zeros(wx.size, np.int32)]
     bodies, start = [], n_fluid + wx.size
-    for group, (body, verts, x0, y0, lx, ly) in enumerate(body_parts, start=1):
+    spacing = [fspacing, np.full(wx.size, dx)]
+    for group, (body, verts, x0, y0, lx, ly, body_dx) in enumerate(body_parts, start=1):
         motion = build_motion(body, x0, y0, case, case_dir)
         bodies.append(RigidBody(name=body.name, group=group, start=start, stop=start + lx.size, local_x=lx,
                                 local_y=ly, vertices=verts, motion=motion, lowest_y_local=body.lowest_y()))
         xs.append(lx + x0)
         ys.append(ly + y0)
         groups.append(np.full(lx.size, group, np.int32))
+        spacing.append(np.full(lx.size, body_dx))
         start += lx.size
     elastic = []
     for group, solid in enumerate(solids, start=len(bodies) + 1):
@@ -229,16 +246,21 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         xs.append(np.zeros(n))             # placed below, with the solid's normals
         ys.append(np.zeros(n))
         groups.append(np.full(n, group, np.int32))
+        # the nodes' kernel is that of the water where the solid starts (its nodes no coarser, checked)
+        node_dx = resolution.spacing_at(solid.mesh.nodes[:, 0], solid.mesh.nodes[:, 1]).min()
+        spacing.append(np.full(n, node_dx))
         start += n
     x = np.concatenate(xs)
+    spacing = np.concatenate(spacing)
     y = np.concatenate(ys)
     n_dummy = x.size - n_fluid
     initial = ParticleState(
         x=x, y=y, vx=np.zeros_like(x), vy=np.zeros_like(x),
         rho=np.concatenate([frho, np.full(n_dummy, rho0)]), p=np.concatenate([fp, np.zeros(n_dummy)]),
-        mass=np.full(x.size, rho0 * dx * dx), group=np.concatenate(groups), n_fluid=n_fluid)
+        mass=rho0 * spacing ** 2, group=np.concatenate(groups), n_fluid=n_fluid,
+        h=d.smoothing_length_ratio * spacing)
     # mass from the lattice volume dx^2 and the initial density, so a particle starts at rest
-    initial.mass[:n_fluid] = frho * dx * dx
+    initial.mass[:n_fluid] = frho * fspacing ** 2
     for body in bodies:
         body.place(initial)
     for body in elastic:
@@ -251,4 +273,4 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
     names = ["tank"] + [b.name for b in bodies] + [b.name for b in elastic]
     return Scene(case=case, params=params, initial=initial, group_names=names, solid_boxes=solid_boxes,
                  domain=domain, bodies=bodies, first_contact_s=first_contact_time(case, bodies, body_parts, solids),
-                 solids=[], elastic=elastic)
+                 solids=[], elastic=elastic, resolution=resolution)

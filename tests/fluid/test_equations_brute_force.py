@@ -15,9 +15,10 @@ H, C0, RHO0, ALPHA, DELTA = 0.02, 40.0, 1000.0, 0.1, 0.1
 GX, GY = 0.3, -9.81
 
 
-@pytest.fixture(scope="module")
-def particles():
-    """400 fluid particles and 150 dummies in two groups, scattered in a 0.3 m box (~30 neighbours)."""
+@pytest.fixture(scope="module", params=["uniform_h", "graded_h"])
+def particles(request):
+    """400 fluid particles and 150 dummies in two groups, scattered in a 0.3 m box (~30 neighbours);
+    every particle with h = H, or each with its own h in [H, 2H] (pairs take the mean)."""
     rng = np.random.default_rng(7)
     nf, nd = 400, 150
     n = nf + nd
@@ -27,28 +28,32 @@ def particles():
     p = C0 ** 2 * (rho - RHO0)
     mass = rho * (0.3 ** 2 / n) * rng.uniform(0.8, 1.2, n)
     group = np.concatenate([np.full(nf, -1), rng.integers(0, 2, nd)]).astype(np.int32)
-    grid = CellGrid.covering(-0.01, 0.31, -0.01, 0.31, H, n, reach=2)     # the solver's cells (fluid/solver.py)
+    h = np.full(n, H) if request.param == "uniform_h" else H * rng.uniform(1.0, 2.0, n)
+    grid = CellGrid.for_particles(-0.01, 0.31, -0.01, 0.31, h, cells_per_support=2)   # the solver's cells
     grid.build(x, y)
-    return dict(nf=nf, x=x, y=y, vx=vx, vy=vy, rho=rho, p=p, mass=mass, group=group, grid=grid,
+    return dict(nf=nf, x=x, y=y, vx=vx, vy=vy, rho=rho, p=p, mass=mass, group=group, grid=grid, h=h,
+                h_uniform=H if request.param == "uniform_h" else 0.0,
                 dummy_ax=rng.normal(0.0, 5.0, nd), dummy_ay=rng.normal(0.0, 5.0, nd))
 
 
 def pairs(s):
-    """All pair geometry: dx[a, b] = x_a - x_b, r, mask of 0 < r < 2h, t = 1 - q/2."""
+    """All pair geometry: dx[a, b] = x_a - x_b, r, the pair's h_ab = (h_a + h_b) / 2, mask of
+    0 < r < 2 h_ab, t = 1 - q/2."""
     dx = s["x"][:, None] - s["x"][None, :]
     dy = s["y"][:, None] - s["y"][None, :]
     r = np.hypot(dx, dy)
-    near = (r < 2.0 * H) & (r > 0.0)
-    t = np.where(near, 1.0 - 0.5 * r / H, 0.0)
-    w = NORM_2D / H ** 2 * t ** 4 * (2.0 * r / H + 1.0)
-    grad = -5.0 * NORM_2D / H ** 4 * t ** 3          # grad_a W_ab = grad * (dx, dy)
-    return dx, dy, r, near, w, grad
+    hab = 0.5 * (s["h"][:, None] + s["h"][None, :])
+    near = (r < 2.0 * hab) & (r > 0.0)
+    t = np.where(near, 1.0 - 0.5 * r / hab, 0.0)
+    w = NORM_2D / hab ** 2 * t ** 4 * (2.0 * r / hab + 1.0)
+    grad = -5.0 * NORM_2D / hab ** 4 * t ** 3          # grad_a W_ab = grad * (dx, dy)
+    return dx, dy, r, near, w, grad, hab
 
 
 def brute_dummy_pressure(s):
     """Adami et al. (2012) eq. 27 over every fluid particle."""
     nf = s["nf"]
-    dx, dy, r, near, w, _ = pairs(s)
+    dx, dy, r, near, w, _, _ = pairs(s)
     wf = np.where(near, w, 0.0)[nf:, :nf]             # dummy rows, fluid columns
     sw = wf.sum(axis=1)
     sp = wf @ s["p"][:nf]
@@ -60,16 +65,16 @@ def brute_dummy_pressure(s):
 
 def brute_rates(s, p):
     nf, n = s["nf"], s["x"].size
-    dx, dy, r, near, w, grad = pairs(s)
+    dx, dy, r, near, w, grad, hab = pairs(s)
     m, rho, vol = s["mass"], s["rho"], s["mass"] / s["rho"]
     dvx = s["vx"][:, None] - s["vx"][None, :]
     dvy = s["vy"][:, None] - s["vy"][None, :]
     gwx, gwy = grad * dx, grad * dy
-    eps = 0.01 * H * H
+    eps = 0.01 * hab * hab
     vdotr = dvx * dx + dvy * dy
     coeff = p[:, None] / rho[:, None] ** 2 + p[None, :] / rho[None, :] ** 2
     rho_bar = 0.5 * (rho[:, None] + rho[None, :])
-    coeff = coeff + np.where(vdotr < 0, -ALPHA * H * C0 * vdotr / (rho_bar * (r ** 2 + eps)), 0.0)
+    coeff = coeff + np.where(vdotr < 0, -ALPHA * hab * C0 * vdotr / (rho_bar * (r ** 2 + eps)), 0.0)
     fx = np.where(near, -m[None, :] * coeff * gwx, 0.0)
     fy = np.where(near, -m[None, :] * coeff * gwy, 0.0)
     ax, ay = fx.sum(axis=1)[:nf] + GX, fy.sum(axis=1)[:nf] + GY
@@ -77,8 +82,8 @@ def brute_rates(s, p):
     fluid_b = np.arange(n)[None, :] < nf
     diff = rho[:, None] - rho[None, :] - RHO0 / C0 ** 2 * (GX * dx + GY * dy)
     psi_dot_grad = 2.0 * diff * (gwx * dx + gwy * dy) / (r ** 2 + eps)
-    drho += DELTA * H * C0 * np.where(near & fluid_b, psi_dot_grad * vol[None, :], 0.0).sum(axis=1)
-    kernel_sum = vol * NORM_2D / H ** 2 + np.where(near, w * vol[None, :], 0.0).sum(axis=1)
+    drho += (DELTA * hab * C0 * np.where(near & fluid_b, psi_dot_grad * vol[None, :], 0.0)).sum(axis=1)
+    kernel_sum = vol * NORM_2D / s["h"] ** 2 + np.where(near, w * vol[None, :], 0.0).sum(axis=1)
     group_accel = np.zeros((nf, 2, 2))
     for g in range(2):
         in_g = (np.arange(n) >= nf) & (s["group"] == g)
@@ -92,9 +97,9 @@ def kernel_rates(s, p, n_threads=None):
     n_threads = numba.get_num_threads() if n_threads is None else n_threads
     ax, ay, drho, ks = (np.zeros(nf) for _ in range(4))
     group_accel = np.zeros((nf, 2, 2))
-    eq.fluid_rates(nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], p, s["mass"], s["group"], H, C0, RHO0, ALPHA,
-                   DELTA, True, GX, GY, *s["grid"].args(), s["grid"].live_cells, ax, ay, drho, group_accel, ks,
-                   np.empty((s["x"].size, 8)), np.empty((s["x"].size, 4)), n_threads)
+    eq.fluid_rates(nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], p, s["mass"], s["group"], s["h"], s["h_uniform"],
+                   C0, RHO0, ALPHA, DELTA, True, GX, GY, *s["grid"].pair_args(), ax, ay, drho, group_accel, ks,
+                   np.empty((s["x"].size, 9)), np.empty((s["x"].size, 4)), n_threads)
     return ax, ay, drho, ks, group_accel
 
 
@@ -105,8 +110,8 @@ def close(a, b):
 def test_dummy_pressure_equals_the_all_pairs_adami_sum(particles):
     s = particles
     p, rho = s["p"].copy(), s["rho"].copy()
-    eq.dummy_pressure(s["nf"], s["x"], s["y"], rho, p, H, C0, RHO0, GX, GY, s["dummy_ax"], s["dummy_ay"],
-                      *s["grid"].args())
+    eq.dummy_pressure(s["nf"], s["x"], s["y"], rho, p, s["h"], s["h_uniform"], C0, RHO0, GX, GY, s["dummy_ax"],
+                      s["dummy_ay"], *s["grid"].args())
     pw, rhow = brute_dummy_pressure(s)
     assert np.count_nonzero(pw) > 100
     close(p[s["nf"]:], pw)
@@ -142,8 +147,8 @@ def test_node_forces_are_the_exact_reaction_of_the_fluid_rates(particles):
     s = particles
     nf, n = s["nf"], s["x"].size
     out = np.zeros((n - nf, 2))
-    dummy_fluid_forces(nf, n, nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], s["p"], s["mass"], H, C0, ALPHA,
-                       *s["grid"].args(), out)
+    dummy_fluid_forces(nf, n, nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], s["p"], s["mass"], s["h"],
+                       s["h_uniform"], C0, ALPHA, *s["grid"].args(), out)
     _, _, _, _, _, fx, fy = brute_rates(s, s["p"])
     m = s["mass"]
     want_x = -(m[:nf, None] * fx[:nf, nf:]).sum(axis=0)      # reaction on each dummy from every fluid particle
@@ -163,10 +168,12 @@ def test_shepard_probe_equals_the_all_particles_average(particles):
     rng = np.random.default_rng(3)
     px, py = rng.uniform(-0.02, 0.32, 50), rng.uniform(-0.02, 0.32, 50)
     out = np.zeros(50)
-    eq.shepard_fluid_pressure(px, py, nf, s["x"], s["y"], s["p"], H, *s["grid"].point_args(), out)
+    probe_h = H * rng.uniform(1.0, 2.0, 50)          # each point its own kernel
+    eq.shepard_fluid_pressure(px, py, probe_h, nf, s["x"], s["y"], s["p"], *s["grid"].point_args(), out)
     r = np.hypot(px[:, None] - s["x"][None, :nf], py[:, None] - s["y"][None, :nf])
-    t = np.where(r < 2 * H, 1 - 0.5 * r / H, 0.0)
-    w = t ** 4 * (2 * r / H + 1)
+    hp = probe_h[:, None]
+    t = np.where(r < 2 * hp, 1 - 0.5 * r / hp, 0.0)
+    w = t ** 4 * (2 * r / hp + 1)
     sw = w.sum(axis=1)
     want = np.where(sw > 0, (w @ s["p"][:nf]) / np.where(sw > 0, sw, 1), 0.0)
     close(out, want)

@@ -118,8 +118,30 @@ class Tank(Strict):
         return Box(x_min_m=self.x_min_m, x_max_m=self.x_max_m, y_min_m=self.y_min_m, y_max_m=self.y_max_m)
 
 
+class Refinement(Strict):
+    """A box of finer water, graded to dx by factors of two over bands of `band_supports` kernel
+    supports per level (docs/NUMERICS-notes.md item 28). A start lattice: particles keep their
+    spacing as they move, so the box must hold the water that the slam reaches."""
+
+    dx_m: float = Field(description="fine spacing in the box [m]; dx / dx_m must be 2, 4, 8 or 16", gt=0.0, le=1.0)
+    x_min_m: float = Field(description="box left edge [m]", ge=-1e3, le=1e3)
+    x_max_m: float = Field(description="box right edge [m]", ge=-1e3, le=1e3)
+    y_min_m: float = Field(description="box bottom edge [m]", ge=-1e3, le=1e3)
+    y_max_m: float = Field(description="box top edge [m]", ge=-1e3, le=1e3)
+    band_supports: int = Field(2, description="width of each intermediate level's band, in its kernel supports 2h [-]",
+                               ge=1, le=10)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Refinement":
+        if self.x_max_m <= self.x_min_m or self.y_max_m <= self.y_min_m:
+            raise ValueError("refinement box needs x_max_m > x_min_m and y_max_m > y_min_m")
+        return self
+
+
 class Discretisation(Strict):
     dx_m: float = Field(description="particle spacing dx [m]", gt=0.0, le=1.0)
+    refinement: list[Refinement] = Field(
+        default_factory=list, description="boxes of finer water (a graded start lattice); none: uniform dx")
     smoothing_length_ratio: float = Field(
         1.3, description="smoothing length h / dx [-] (kernel support 2h)", ge=1.0, le=2.0)
     wall_layers: Optional[int] = Field(
@@ -258,6 +280,18 @@ class Case(Strict):
         for i, block in enumerate(self.fluid.blocks):
             if not tank_box.contains(block):
                 raise ValueError(f"fluid.blocks.{i} lies outside the tank {tank_box.model_dump()}")
+        for i, r in enumerate(d.refinement):
+            ratio = d.dx_m / r.dx_m
+            if round(ratio) not in (2, 4, 8, 16) or abs(ratio - round(ratio)) > 1e-9 * ratio:
+                raise ValueError(f"discretisation.refinement.{i}.dx_m = {r.dx_m} m: dx / dx_m = {ratio:.6g} must be "
+                                 f"2, 4, 8 or 16 (dx = {d.dx_m} m)")
+            margin = 4.0 * d.h_m          # the coarse water's support twice, between the bands and the walls
+            if not (tank_box.x_min_m + margin <= r.x_min_m and r.x_max_m <= tank_box.x_max_m - margin
+                    and tank_box.y_min_m + margin <= r.y_min_m):
+                raise ValueError(f"discretisation.refinement.{i}: the box must lie inside the tank at least "
+                                 f"{margin:.4g} m (two coarse kernel supports) from its walls")
+        if d.refinement and self.fluid.shifting is not None:
+            raise ValueError("fluid.shifting is not available with discretisation.refinement (it assumes one spacing)")
         names = [p.name for p in self.probes]
         if len(set(names)) != len(names):
             raise ValueError(f"probes: names must be unique, got {names}")

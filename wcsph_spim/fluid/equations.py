@@ -47,12 +47,11 @@ def fluid_pressure(n_fluid, rho, kernel_sum, c0, rho0, surface_threshold, p, fre
 
 
 @njit(cache=True, parallel=True)
-def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_ay,
-                   reach, ncx, ncy, cell_of, cell_start, sorted_index):
+def dummy_pressure(n_fluid, x, y, rho, p, h, h_uniform, c0, rho0, gx, gy, dummy_ax, dummy_ay,
+                   reach_of, ncx, ncy, cell_of, cell_start, sorted_index):
     """Adami, Hu & Adams (2012) eq. 27: p_w = [sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W] / sum_f W,
-    and rho_w = rho0 + p_w / c0^2 from the inverse equation of state."""
+    and rho_w = rho0 + p_w / c0^2 from the inverse equation of state; W with the pair's mean h."""
     n = x.size
-    r2max = 4.0 * h * h
     for w in prange(n_fluid, n):
         sw = 0.0
         sp = 0.0
@@ -60,7 +59,7 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
         sry = 0.0
         c = cell_of[w]
         if c >= 0:
-            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach_of[w], ncx, ncy)
             for yy in range(y_lo, y_hi):
                 for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
                     for k in range(cell_start[cc], cell_start[cc + 1]):
@@ -70,8 +69,9 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
                         dx = x[w] - x[f]
                         dy = y[w] - y[f]
                         r2 = dx * dx + dy * dy
-                        if r2 < r2max:
-                            wk = wendland_w(np.sqrt(r2), h)
+                        h_wf = h_uniform if h_uniform > 0.0 else 0.5 * (h[w] + h[f])
+                        if r2 < 4.0 * h_wf * h_wf:
+                            wk = wendland_w(np.sqrt(r2), h_wf)
                             sw += wk
                             sp += p[f] * wk
                             srx += rho[f] * dx * wk
@@ -88,10 +88,10 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
 # 5 x 40 evaluations: 5.46-5.61 against 5.98-6.38 ms, BENCHMARKS.md), but NaN and inf keep their IEEE
 # meaning ("nnan" and "ninf" left out) so that the non-finite guard still sees a broken state
 @njit(cache=True, parallel=True, error_model="numpy", fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
-                hydrostatic_correction, gx, gy, reach, ncx, ncy, cell_of, cell_start, sorted_index, live_cells,
-                ax, ay, drho, group_accel, kernel_sum, pack, acc, n_threads):
-    """Rates of the fluid particles, each pair visited once. `pack` (n x 8) and `acc` (n x 4) are
+def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, h_uniform, c0, rho0, alpha, delta,
+                hydrostatic_correction, gx, gy, reach_of, ncx, ncy, cell_of, cell_start, sorted_index, reach,
+                live_cells, ax, ay, drho, group_accel, kernel_sum, pack, acc, n_threads):
+    """Rates of the fluid particles, each pair visited once. `pack` (n x 9) and `acc` (n x 4) are
     scratch in cell order: the neighbours' data, and the sums (ax, ay, drho, kernel sum);
     `n_threads` (numba.get_num_threads()) only deals the strips out, it changes no result.
 
@@ -106,25 +106,24 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     fluid exerts on that group is -sum_a m_a group_accel[a, g, :].
     kernel_sum[a] = sum_b V_b W_ab (self included), for the next free-surface detection.
 
+    Smoothing lengths: `h[a]` per particle, a pair taking h_ab = (h_a + h_b) / 2 in W, grad W, the
+    viscosity and the diffusion, so that every pair term stays symmetric and momentum exact across
+    resolutions (docs/NUMERICS-notes.md item 28); `h_uniform` > 0 says every particle has that h (the
+    constants are then hoisted out of the pair loop). A particle visits the cells within its own
+    `reach_of` (at most `reach`, the strip height).
+
     Every term of a pair is the same arithmetic seen from both ends (grad_b W_ba = -grad_a W_ab, the
     pressure coefficient symmetric, the diffusion antisymmetric), so a particle visits only the
-    neighbours after it in cell order (the rest of its own cell row, then `reach` rows above) and adds
+    neighbours after it in cell order (the rest of its own cell row, then the rows above) and adds
     the pair's share to both: half the pairs of a gather, 1.85 x faster on one thread. Rows are
     dealt out in strips of `reach` rows: a strip writes its own rows and the `reach` above, so the
     even strips run in parallel, then the odd ones. Each sum is added in the same order whatever the
     number of threads (tests/fluid/test_equations_brute_force.py checks against all pairs).
     """
-    r2max = 4.0 * h * h
-    eps = 0.01 * h * h
     n_groups = group_accel.shape[1]
-    diffusion = delta * h * c0
-    viscosity = alpha * h * c0
     hydrostatic = rho0 / (c0 * c0) if hydrostatic_correction else 0.0
-    inv_h = 1.0 / h
-    w_norm = NORM_2D / (h * h)                  # W = w_norm t^4 (2q + 1), t = 1 - q/2
-    grad_norm = -5.0 * NORM_2D / (h * h * h * h)  # grad_a W = grad_norm t^3 r_ab  (dW/dr / r)
-    # once per call, in cell order: what the pair loop reads of a particle, one 64-byte row each
-    # (x, y, vx, vy, rho, m, m/rho, p/rho^2), so that the neighbours of a cell range stream from memory
+    # once per call, in cell order: what the pair loop reads of a particle
+    # (x, y, vx, vy, rho, m, m/rho, p/rho^2, h), so that the neighbours of a cell range stream from memory
     n_listed = cell_start[ncx * ncy]
     for k in prange(n_listed):
         b = sorted_index[k]
@@ -136,10 +135,11 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         pack[k, 5] = mass[b]
         pack[k, 6] = mass[b] / rho[b]
         pack[k, 7] = p[b] / (rho[b] * rho[b])
+        pack[k, 8] = h[b]
         acc[k, 0] = 0.0
         acc[k, 1] = 0.0
         acc[k, 2] = 0.0
-        acc[k, 3] = w_norm * pack[k, 6]          # the kernel sum's self term
+        acc[k, 3] = NORM_2D / (h[b] * h[b]) * pack[k, 6]          # the kernel sum's self term
     for a in prange(n_fluid):
         for g in range(n_groups):
             group_accel[a, g, 0] = 0.0
@@ -156,15 +156,13 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
                 continue
             r0 = row_lo + (2 * s + parity) * reach
             for cy in range(r0, min(r0 + reach, ncy)):
-                y_hi = min(cy + reach + 1, ncy)
                 for cx in range(ncx):
-                    x_lo = max(cx - reach, 0)
-                    x_hi = min(cx + reach + 1, ncx)
                     c = cy * ncx + cx
                     for ka in range(cell_start[c], cell_start[c + 1]):
-                        _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sorted_index,
-                                            group, pack, acc, group_accel, r2max, eps, inv_h, w_norm, grad_norm,
-                                            diffusion, hydrostatic, viscosity, gx, gy)
+                        ra = reach_of[sorted_index[ka]]
+                        _pair_rates_forward(ka, cy, min(cy + ra + 1, ncy), max(cx - ra, 0), min(cx + ra + 1, ncx),
+                                            ncx, n_fluid, cell_start, sorted_index, group, pack, acc, group_accel,
+                                            h_uniform, c0, alpha, delta, hydrostatic, gx, gy)
     for k in prange(n_listed):
         a = sorted_index[k]
         if a < n_fluid:
@@ -176,13 +174,20 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sorted_index, group, pack, acc,
-                        group_accel, r2max, eps, inv_h, w_norm, grad_norm, diffusion, hydrostatic, viscosity,
-                        gx, gy):
+                        group_accel, h_uniform, c0, alpha, delta, hydrostatic, gx, gy):
     """The pairs of the particle at cell-order position ka with those after it (fluid_rates)."""
     a = sorted_index[ka]
     a_fluid = a < n_fluid
     x_a, y_a, vx_a, vy_a = pack[ka, 0], pack[ka, 1], pack[ka, 2], pack[ka, 3]
-    rho_a, m_a, vol_a, p_rho2_a = pack[ka, 4], pack[ka, 5], pack[ka, 6], pack[ka, 7]
+    rho_a, m_a, vol_a, p_rho2_a, h_a = pack[ka, 4], pack[ka, 5], pack[ka, 6], pack[ka, 7], pack[ka, 8]
+    hh = h_uniform if h_uniform > 0.0 else h_a
+    r2max = 4.0 * hh * hh                          # with h_uniform: the pair constants, hoisted
+    eps = 0.01 * hh * hh
+    inv_h = 1.0 / hh
+    w_norm = NORM_2D * inv_h * inv_h               # W = w_norm t^4 (2q + 1), t = 1 - q/2
+    grad_norm = -5.0 * NORM_2D * inv_h * inv_h * inv_h * inv_h   # grad_a W = grad_norm t^3 r_ab
+    viscosity = alpha * hh * c0
+    diffusion = delta * hh * c0
     acc_x = 0.0
     acc_y = 0.0
     d_rho = 0.0
@@ -197,8 +202,18 @@ def _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sort
             dx = x_a - pack[kb, 0]
             dy = y_a - pack[kb, 1]
             r2 = dx * dx + dy * dy
+            if h_uniform <= 0.0:                           # the pair's h_ab = (h_a + h_b) / 2
+                hh = 0.5 * (h_a + pack[kb, 8])
+                r2max = 4.0 * hh * hh
             if r2 >= r2max or r2 == 0.0:
                 continue
+            if h_uniform <= 0.0:
+                eps = 0.01 * hh * hh
+                inv_h = 1.0 / hh
+                w_norm = NORM_2D * inv_h * inv_h
+                grad_norm = -5.0 * w_norm * inv_h * inv_h
+                viscosity = alpha * hh * c0
+                diffusion = delta * hh * c0
             q = np.sqrt(r2) * inv_h                        # Wendland C2 (kernel.py), fused: r < 2h here
             t = 1.0 - 0.5 * q
             t3 = t * t * t
@@ -249,12 +264,15 @@ def _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sort
 
 
 @njit(cache=True, parallel=True)
-def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h, x0, y0, inv_cell, reach, ncx, ncy, cell_start, sorted_index,
+def shepard_fluid_pressure(px, py, probe_h, n_fluid, x, y, p, x0, y0, inv_cell, ncx, ncy, cell_start, sorted_index,
                            out):
-    """Probe pressure: sum_f p_f W / sum_f W over the fluid around each point (NUMERICS.md 4);
-    0 (dry: gauge pressure) where no fluid particle is within the kernel support."""
-    r2max = 4.0 * h * h
+    """Probe pressure: sum_f p_f W / sum_f W over the fluid around each point (NUMERICS.md 4), W with
+    the probe's own smoothing length `probe_h` (that of the water where it sits); 0 (dry: gauge
+    pressure) where no fluid particle is within the kernel support."""
     for i in prange(px.size):
+        h = probe_h[i]
+        r2max = 4.0 * h * h
+        reach = int(np.ceil(2.0 * h * inv_cell - 1e-9))
         sw = 0.0
         sp = 0.0
         y_lo, y_hi, x_lo, x_hi = point_cells(px[i], py[i], x0, y0, inv_cell, reach, ncx, ncy)
@@ -275,47 +293,45 @@ def shepard_fluid_pressure(px, py, n_fluid, x, y, p, h, x0, y0, inv_cell, reach,
 
 
 @njit(cache=True, inline="always")
-def _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, r2max, eps, viscosity, inv_h, grad_norm):
+def _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, h_aw, c0, alpha):
     """(fx, fy) that fluid particle a exerts on dummy w: minus the pressure and viscous pair force of
-    `fluid_rates` on a from w (the same `pair_momentum_coeff`); zero beyond the support."""
+    `fluid_rates` on a from w (the same `pair_momentum_coeff`, the pair's mean h); zero beyond the
+    support."""
     dx = x[a] - x[w]
     dy = y[a] - y[w]
     r2 = dx * dx + dy * dy
-    if r2 >= r2max or r2 == 0.0:
+    if r2 >= 4.0 * h_aw * h_aw or r2 == 0.0:
         return 0.0, 0.0
+    inv_h = 1.0 / h_aw
     t = 1.0 - 0.5 * np.sqrt(r2) * inv_h
     coeff = pair_momentum_coeff(p[a] / (rho[a] * rho[a]), p[w] / (rho[w] * rho[w]),
                                 (vx[a] - vx[w]) * dx + (vy[a] - vy[w]) * dy, rho[a] + rho[w],
-                                1.0 / (r2 + eps), viscosity)
+                                1.0 / (r2 + 0.01 * h_aw * h_aw), alpha * h_aw * c0)
+    grad_norm = -5.0 * NORM_2D * inv_h * inv_h * inv_h * inv_h     # grad_a W = grad_norm t^3 r_aw
     s = mass[a] * mass[w] * coeff * grad_norm * t * t * t    # on a from w: -m_a m_w coeff grad_a W_aw
     return s * dx, s * dy
 
 
 @njit(cache=True, parallel=True)
-def dummy_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, c0, alpha,
-                       reach, ncx, ncy, cell_of, cell_start, sorted_index, out):
+def dummy_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, h_uniform, c0, alpha,
+                       reach_of, ncx, ncy, cell_of, cell_start, sorted_index, out):
     """Force the fluid exerts on each dummy particle start .. stop-1 [N/m]: the exact reaction of
     the pressure and viscous pair terms of `fluid_rates`, gathered on the dummy side, so their sum
     is minus the group's part of sum_a m_a dv_a/dt."""
-    r2max = 4.0 * h * h
-    eps = 0.01 * h * h
-    viscosity = alpha * h * c0
-    inv_h = 1.0 / h
-    grad_norm = -5.0 * NORM_2D / (h * h * h * h)    # grad_a W = grad_norm t^3 r_aw, t = 1 - q/2
     for w in prange(start, stop):
         fx = 0.0
         fy = 0.0
         c = cell_of[w]
         if c >= 0:
-            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
+            y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach_of[w], ncx, ncy)
             for yy in range(y_lo, y_hi):
                 for cc in range(yy * ncx + x_lo, yy * ncx + x_hi):
                     for k in range(cell_start[cc], cell_start[cc + 1]):
                         a = sorted_index[k]
                         if a >= n_fluid:
                             break            # a cell lists its fluid first: only dummies follow
-                        gx, gy = _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, r2max, eps, viscosity,
-                                                 inv_h, grad_norm)
+                        h_aw = h_uniform if h_uniform > 0.0 else 0.5 * (h[a] + h[w])
+                        gx, gy = _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, h_aw, c0, alpha)
                         fx += gx
                         fy += gy
         out[w - start, 0] = fx

@@ -108,7 +108,7 @@ def build_cell_list(x, y, x0, y0, inv_cell, reach, ncx, ncy, cell_of, cell_start
 
 
 @njit(cache=True)
-def count_pairs_within(x, y, radius, reach, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
+def count_pairs_within(x, y, radius, reach_of, ncx, ncy, cell_of, cell_start, sorted_index, out_i, out_j):
     """All ordered pairs (i, j), i != j, closer than `radius`, found through the cell list.
 
     With out_i.size == 0 only counts; used by tests and diagnostics, not by the solver.
@@ -120,7 +120,7 @@ def count_pairs_within(x, y, radius, reach, ncx, ncy, cell_of, cell_start, sorte
         c = cell_of[i]
         if c < 0:
             continue
-        y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach, ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = particle_cells(c, reach_of[i], ncx, ncy)
         for yy in range(y_lo, y_hi):
             for s in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 j = sorted_index[s]
@@ -151,6 +151,7 @@ class CellGrid:
     cell_fill: np.ndarray
     sorted_index: np.ndarray
     live_cells: np.ndarray   # [first, last) cells the last build wrote, and its particle count
+    reach_of: np.ndarray     # cells each particle visits around its own (its support), at most `reach`
 
     @classmethod
     def covering(cls, x_min: float, x_max: float, y_min: float, y_max: float, cell_size: float,
@@ -164,7 +165,21 @@ class CellGrid:
                    cell_start=np.empty(ncx * ncy + 1, np.int64),
                    cell_fill=np.empty(ncx * ncy, np.int64),
                    sorted_index=np.empty(n_particles, np.int64),
-                   live_cells=np.array([0, ncx * ncy, -1], np.int64))
+                   live_cells=np.array([0, ncx * ncy, -1], np.int64),
+                   reach_of=np.full(n_particles, reach, np.int64))
+
+    @classmethod
+    def for_particles(cls, x_min: float, x_max: float, y_min: float, y_max: float, h: np.ndarray,
+                      cells_per_support: int) -> "CellGrid":
+        """Cells of 2 h_min / `cells_per_support` (the finest support over that many cells); each
+        particle visits as far as its support with a neighbour of up to twice its h, h_a + h_b <=
+        h_a + min(2 h_a, h_max) (a graded lattice steps by factors of two): `reach_of`, and `reach`
+        the largest."""
+        cell = 2.0 * float(h.min()) / cells_per_support
+        reach_of = np.ceil((h + np.minimum(2.0 * h, h.max())) / cell - 1e-9).astype(np.int64)
+        grid = cls.covering(x_min, x_max, y_min, y_max, cell, h.size, reach=int(reach_of.max()))
+        grid.reach_of[:] = reach_of
+        return grid
 
     @property
     def x_max(self) -> float:
@@ -182,12 +197,15 @@ class CellGrid:
 
     def args(self):
         """The grid as the positional arguments of the kernels that visit a particle's neighbours."""
-        return (self.reach, self.ncx, self.ncy, self.cell_of, self.cell_start, self.sorted_index)
+        return (self.reach_of, self.ncx, self.ncy, self.cell_of, self.cell_start, self.sorted_index)
+
+    def pair_args(self):
+        """The same, and the largest reach and the rows last built, for `fluid_rates` (its strips)."""
+        return self.args() + (self.reach, self.live_cells)
 
     def point_args(self):
         """The grid as the positional arguments of the kernels that visit the particles near a point."""
-        return (self.x0, self.y0, 1.0 / self.cell_size, self.reach, self.ncx, self.ncy, self.cell_start,
-                self.sorted_index)
+        return (self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy, self.cell_start, self.sorted_index)
 
     def box_args(self):
         """The grid as the positional arguments of the kernels that visit the cells under a box."""

@@ -10,7 +10,7 @@ from .neighbours import particle_cells
 
 @njit(cache=True, parallel=True)
 def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0, strength, r_coeff, exponent,
-                           surface_threshold, interior, reach, ncx, ncy, cell_of, cell_start, sorted_index,
+                           surface_threshold, interior, reach_of, ncx, ncy, cell_of, cell_start, sorted_index,
                            out):
     """Particle shifting of delta-plus-SPH (Sun et al. 2017, eq. 13):
     dr_a = -strength (2h)^2 sum_b [1 + R (W_ab / W(dx0))^n] grad_a W_ab V_b, strength = CFL Ma,
@@ -47,7 +47,7 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
         guxy = 0.0
         guyx = 0.0
         guyy = 0.0
-        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach, ncx, ncy)
+        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach_of[a], ncx, ncy)
         for yy in range(y_lo, y_hi):
             for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
                 b = sorted_index[k]

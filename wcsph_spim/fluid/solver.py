@@ -28,15 +28,17 @@ class FluidSolver:
         self.params = params
         self.state = state
         self.rates = FluidRates.allocate(state.n_fluid, n_groups)
-        self.grid = CellGrid.covering(*domain, cell_size=2.0 * params.h / CELL_REACH, n_particles=state.n,
-                                      reach=CELL_REACH)
+        # cells of the finest h; a particle visits its support (docs/NUMERICS-notes.md item 28)
+        self.h_min, h_max = float(state.h.min()), float(state.h.max())
+        self.h_uniform = self.h_min if h_max == self.h_min else 0.0     # 0: the pairs take their mean h
+        self.grid = CellGrid.for_particles(*domain, state.h, cells_per_support=CELL_REACH)
         self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
         nf = state.n_fluid
         self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
         self._saved_is_present = False     # the level-n arrays hold the present state (a final update wrote both)
         self.evaluations = 0
         self._kernel_sum_ready = False
-        self._neighbour_pack = np.empty((state.n, 8))   # fluid_rates scratch: no allocation per call
+        self._neighbour_pack = np.empty((state.n, 9))   # fluid_rates scratch: no allocation per call
         self._pair_sums = np.empty((state.n, 4))
         self._extremes = None       # of the present state and rates; cleared by whatever changes them
         self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
@@ -62,21 +64,25 @@ class FluidSolver:
         """Equation of state and free surface of the fluid, then the dummies' Adami pressure."""
         s, r, p = self.state, self.rates, self.params
         eq.fluid_pressure(s.n_fluid, s.rho, r.kernel_sum, p.c0, p.rho0, p.surface_threshold, s.p, r.free_surface)
-        eq.dummy_pressure(s.n_fluid, s.x, s.y, s.rho, s.p, p.h, p.c0, p.rho0, p.gx, p.gy,
+        eq.dummy_pressure(s.n_fluid, s.x, s.y, s.rho, s.p, s.h, self.h_uniform, p.c0, p.rho0, p.gx, p.gy,
                           s.dummy_ax, s.dummy_ay, *self.grid.args())
 
     def evaluate(self) -> None:
-        s, r, p = self.state, self.rates, self.params
         self._build_cell_list()
         for _ in range(1 if self._kernel_sum_ready else 2):   # first call: rates once for kernel sums
             self._pressures()
-            eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, p.h, p.c0, p.rho0,
-                           p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy, *self.grid.args(),
-                           self.grid.live_cells, r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum,
-                           self._neighbour_pack, self._pair_sums, numba.get_num_threads())
+            self.pair_rates()
             self._kernel_sum_ready = True
         self.evaluations += 1
         self._extremes = None
+
+    def pair_rates(self) -> None:
+        """`fluid_rates` of the present state on the present cell list (after the pressures)."""
+        s, r, p = self.state, self.rates, self.params
+        eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, s.h, self.h_uniform,
+                       p.c0, p.rho0, p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy,
+                       *self.grid.pair_args(), r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum,
+                       self._neighbour_pack, self._pair_sums, numba.get_num_threads())
 
     def refresh_pressures(self) -> None:
         """The cell list and the pressures of the present state, without the rates: what probes and
@@ -94,12 +100,12 @@ class FluidSolver:
         return self._extremes
 
     def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
-        """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|)."""
+        """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|), both with
+        the finest h (a bound of the minimum over particles)."""
         vmax, amax, _, _, _ = self.extremes()
-        p = self.params
-        dt = cfl * p.h / (p.c0 + max(vmax, extra_speed))
+        dt = cfl * self.h_min / (self.params.c0 + max(vmax, extra_speed))
         if amax > 0.0:
-            dt = min(dt, 0.25 * np.sqrt(p.h / amax))
+            dt = min(dt, 0.25 * np.sqrt(self.h_min / amax))
         return dt
 
     # -- Monaghan (1989) predictor-corrector -----------------------------------------------
@@ -161,6 +167,7 @@ class FluidSolver:
             arr[:] = arr[order]
         g.sorted_index[fluid_entries] = np.arange(nf)
         g.cell_of[:nf] = g.cell_of[:nf][order]
+        g.reach_of[:nf] = g.reach_of[:nf][order]
         self._extremes = None
 
     def dummy_forces(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
@@ -168,8 +175,8 @@ class FluidSolver:
         the pair forces of the last evaluation's kind, at the present state (the cell list must be
         current: after an evaluation or a pressure refresh, until the next sort)."""
         s, p = self.state, self.params
-        eq.dummy_fluid_forces(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, p.h, p.c0, p.alpha,
-                              *self.grid.args(), out)
+        eq.dummy_fluid_forces(start, stop, s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.h, self.h_uniform,
+                              p.c0, p.alpha, *self.grid.args(), out)
         return out
 
     def group_forces_by_fluid(self, group: int, out: np.ndarray) -> np.ndarray:
@@ -183,7 +190,8 @@ class FluidSolver:
         s = self.state
         return passes.count_inside_boxes(s.n_fluid, s.x, s.y, self.solid_boxes)
 
-    def probe_pressure(self, px: np.ndarray, py: np.ndarray, out: np.ndarray) -> None:
-        """Shepard fluid pressure at points; the cell list must be current (after evaluate)."""
+    def probe_pressure(self, px: np.ndarray, py: np.ndarray, probe_h: np.ndarray, out: np.ndarray) -> None:
+        """Shepard fluid pressure at points, each with its kernel's smoothing length `probe_h` [m]; the
+        cell list must be current (after evaluate)."""
         s = self.state
-        eq.shepard_fluid_pressure(px, py, s.n_fluid, s.x, s.y, s.p, self.params.h, *self.grid.point_args(), out)
+        eq.shepard_fluid_pressure(px, py, probe_h, s.n_fluid, s.x, s.y, s.p, *self.grid.point_args(), out)
