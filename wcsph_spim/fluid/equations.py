@@ -69,7 +69,7 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, h_uniform, c0, rho0, gx, gy, dummy_
                         dx = x[w] - x[f]
                         dy = y[w] - y[f]
                         r2 = dx * dx + dy * dy
-                        h_wf = h_uniform if h_uniform > 0.0 else 0.5 * (h[w] + h[f])
+                        h_wf = h_uniform if h_uniform > 0.0 else max(h[w], h[f])
                         if r2 < 4.0 * h_wf * h_wf:
                             wk = wendland_w(np.sqrt(r2), h_wf)
                             sw += wk
@@ -203,7 +203,7 @@ def _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sort
             dy = y_a - pack[kb, 1]
             r2 = dx * dx + dy * dy
             if h_uniform <= 0.0:                           # the pair's h_ab = (h_a + h_b) / 2
-                hh = 0.5 * (h_a + pack[kb, 8])
+                hh = max(h_a, pack[kb, 8])
                 r2max = 4.0 * hh * hh
             if r2 >= r2max or r2 == 0.0:
                 continue
@@ -330,7 +330,7 @@ def dummy_fluid_forces(start, stop, n_fluid, x, y, vx, vy, rho, p, mass, h, h_un
                         a = sorted_index[k]
                         if a >= n_fluid:
                             break            # a cell lists its fluid first: only dummies follow
-                        h_aw = h_uniform if h_uniform > 0.0 else 0.5 * (h[a] + h[w])
+                        h_aw = h_uniform if h_uniform > 0.0 else max(h[a], h[w])
                         gx, gy = _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, h_aw, c0, alpha)
                         fx += gx
                         fy += gy

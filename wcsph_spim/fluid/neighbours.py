@@ -176,7 +176,7 @@ class CellGrid:
         h_a + min(2 h_a, h_max) (a graded lattice steps by factors of two): `reach_of`, and `reach`
         the largest."""
         cell = 2.0 * float(h.min()) / cells_per_support
-        reach_of = np.ceil((h + np.minimum(2.0 * h, h.max())) / cell - 1e-9).astype(np.int64)
+        reach_of = np.ceil(2.0 * np.minimum(2.0 * h, h.max()) / cell - 1e-9).astype(np.int64)
         grid = cls.covering(x_min, x_max, y_min, y_max, cell, h.size, reach=int(reach_of.max()))
         grid.reach_of[:] = reach_of
         return grid
