@@ -6,6 +6,8 @@ from numba import njit, prange
 
 from .kernel import NORM_2D, wendland_w
 from .neighbours import particle_cells
+import os
+NO_DENSITY_CARRY = os.environ.get('WCSPH_NO_DENSITY_CARRY', '') == '1'
 
 
 @njit(cache=True, parallel=True)
@@ -158,6 +160,6 @@ def interface_shift(n_fluid, x, y, vx, vy, mass, rho, h, kernel_sum, beta, inter
         dya = -beta * h[a] * h[a] * zy
         out[a, 0] = dxa
         out[a, 1] = dya
-        out[a, 2] = grx * dxa + gry * dya
+        out[a, 2] = 0.0 if NO_DENSITY_CARRY else grx * dxa + gry * dya
         out[a, 3] = guxx * dxa + guxy * dya
         out[a, 4] = guyx * dxa + guyy * dya
