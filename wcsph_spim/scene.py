@@ -246,8 +246,13 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         xs.append(np.zeros(n))             # placed below, with the solid's normals
         ys.append(np.zeros(n))
         groups.append(np.full(n, group, np.int32))
-        # the nodes' kernel is that of the water where the solid starts (its nodes no coarser, checked)
-        node_dx = resolution.spacing_at(solid.mesh.nodes[:, 0], solid.mesh.nodes[:, 1]).min()
+        # the nodes' kernel is that of the water where the solid starts; nodes coarser than that water
+        # would leave gaps in its wall
+        node_dx = float(resolution.spacing_at(solid.mesh.nodes[:, 0], solid.mesh.nodes[:, 1]).min())
+        if solid.node_spacing > node_dx * (1.0 + 1e-9):
+            raise MeshError(f"solids.{group - len(bodies) - 1}.mesh.node_spacing_m = {solid.node_spacing:.6g} m is "
+                            f"coarser than the water next to the solid ({node_dx:.6g} m, discretisation.refinement); "
+                            f"allowed <= {node_dx:.6g} m")
         spacing.append(np.full(n, node_dx))
         start += n
     x = np.concatenate(xs)

@@ -24,12 +24,15 @@ class ParticleState:
     n_fluid: int
     dummy_ax: np.ndarray = field(default=None)  # acceleration of dummy particles x [m/s^2]
     dummy_ay: np.ndarray = field(default=None)  # acceleration of dummy particles y [m/s^2]
-    h: np.ndarray = field(default=None)         # smoothing length of each particle [m]; a pair takes the mean
+    h: np.ndarray = field(default=None)         # smoothing length of each particle [m]
+    ident: np.ndarray = field(default=None)     # particle number at the start (follows a particle through sorts)
 
     def __post_init__(self) -> None:
         n_dummy = self.x.size - self.n_fluid
         if self.h is None:
             raise ValueError("ParticleState needs h, the smoothing length of each particle [m]")
+        if self.ident is None:
+            self.ident = np.arange(self.x.size, dtype=np.int64)
         if self.dummy_ax is None:
             self.dummy_ax = np.zeros(n_dummy)
         if self.dummy_ay is None:
@@ -46,7 +49,7 @@ class ParticleState:
     def permute_fluid(self, order: np.ndarray) -> None:
         """Reorder the fluid particles (dummy particles keep their indices)."""
         nf = self.n_fluid
-        for name in ("x", "y", "vx", "vy", "rho", "p", "mass", "h"):
+        for name in ("x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident"):
             arr = getattr(self, name)
             arr[:nf] = arr[:nf][order]
 

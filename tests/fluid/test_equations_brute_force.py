@@ -18,7 +18,7 @@ GX, GY = 0.3, -9.81
 @pytest.fixture(scope="module", params=["uniform_h", "graded_h"])
 def particles(request):
     """400 fluid particles and 150 dummies in two groups, scattered in a 0.3 m box (~30 neighbours);
-    every particle with h = H, or each with its own h in [H, 2H] (pairs take the mean)."""
+    every particle with h = H, or each with its own h in [H, 2H] (a pair takes the coarser)."""
     rng = np.random.default_rng(7)
     nf, nd = 400, 150
     n = nf + nd
@@ -37,12 +37,12 @@ def particles(request):
 
 
 def pairs(s):
-    """All pair geometry: dx[a, b] = x_a - x_b, r, the pair's h_ab = (h_a + h_b) / 2, mask of
+    """All pair geometry: dx[a, b] = x_a - x_b, r, the pair's h_ab = max(h_a, h_b), mask of
     0 < r < 2 h_ab, t = 1 - q/2."""
     dx = s["x"][:, None] - s["x"][None, :]
     dy = s["y"][:, None] - s["y"][None, :]
     r = np.hypot(dx, dy)
-    hab = 0.5 * (s["h"][:, None] + s["h"][None, :])
+    hab = np.maximum(s["h"][:, None], s["h"][None, :])
     near = (r < 2.0 * hab) & (r > 0.0)
     t = np.where(near, 1.0 - 0.5 * r / hab, 0.0)
     w = NORM_2D / hab ** 2 * t ** 4 * (2.0 * r / hab + 1.0)

@@ -161,7 +161,7 @@ def test_a_run_folder_holds_no_pickle_and_its_checkpoint_is_versioned_hdf5(tmp_p
     assert not list((tmp_path / "r").glob("*.pkl"))
     with h5py.File(tmp_path / "r" / "checkpoint.h5", "r") as h5:
         assert h5.attrs["format"] == "wcsph-spim checkpoint" and h5.attrs["version"] == 2
-        assert set(h5["particles"]) == {"x", "y", "vx", "vy", "rho", "p", "mass", "h", "group", "dummy_ax", "dummy_ay"}
+        assert set(h5["particles"]) == {"x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident", "group", "dummy_ax", "dummy_ay"}
         assert "_neighbour_pack" not in h5["fluid"]          # scratch is not state
 
 

@@ -128,8 +128,9 @@ class Refinement(Strict):
     x_max_m: float = Field(description="box right edge [m]", ge=-1e3, le=1e3)
     y_min_m: float = Field(description="box bottom edge [m]", ge=-1e3, le=1e3)
     y_max_m: float = Field(description="box top edge [m]", ge=-1e3, le=1e3)
-    band_supports: int = Field(2, description="width of each intermediate level's band, in its kernel supports 2h [-]",
-                               ge=1, le=10)
+    band_supports: int = Field(4, description="width of each intermediate level's band, in its kernel supports 2h "
+                               "[-]; at least 3, so that a coarser level's kernel never reaches a level two "
+                               "halvings finer (a pair takes the coarser h)", ge=3, le=10)
 
     @model_validator(mode="after")
     def _ordered(self) -> "Refinement":

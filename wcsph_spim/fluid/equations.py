@@ -50,7 +50,7 @@ def fluid_pressure(n_fluid, rho, kernel_sum, c0, rho0, surface_threshold, p, fre
 def dummy_pressure(n_fluid, x, y, rho, p, h, h_uniform, c0, rho0, gx, gy, dummy_ax, dummy_ay,
                    reach_of, ncx, ncy, cell_of, cell_start, sorted_index):
     """Adami, Hu & Adams (2012) eq. 27: p_w = [sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W] / sum_f W,
-    and rho_w = rho0 + p_w / c0^2 from the inverse equation of state; W with the pair's mean h."""
+    and rho_w = rho0 + p_w / c0^2 from the inverse equation of state; W with the pair's coarser h."""
     n = x.size
     for w in prange(n_fluid, n):
         sw = 0.0
@@ -295,7 +295,7 @@ def shepard_fluid_pressure(px, py, probe_h, n_fluid, x, y, p, x0, y0, inv_cell, 
 @njit(cache=True, inline="always")
 def _force_on_dummy(a, w, x, y, vx, vy, rho, p, mass, h_aw, c0, alpha):
     """(fx, fy) that fluid particle a exerts on dummy w: minus the pressure and viscous pair force of
-    `fluid_rates` on a from w (the same `pair_momentum_coeff`, the pair's mean h); zero beyond the
+    `fluid_rates` on a from w (the same `pair_momentum_coeff`, the pair's coarser h); zero beyond the
     support."""
     dx = x[a] - x[w]
     dy = y[a] - y[w]

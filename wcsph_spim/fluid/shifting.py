@@ -6,8 +6,6 @@ from numba import njit, prange
 
 from .kernel import NORM_2D, wendland_w
 from .neighbours import particle_cells
-import os
-NO_DENSITY_CARRY = os.environ.get('WCSPH_NO_DENSITY_CARRY', '') == '1'
 
 
 @njit(cache=True, parallel=True)
@@ -104,62 +102,3 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
         out[a, 3] = guxx * dxa + guxy * dya
         out[a, 4] = guyx * dxa + guyy * dya
 
-
-@njit(cache=True, parallel=True)
-def interface_shift(n_fluid, x, y, vx, vy, mass, rho, h, kernel_sum, beta, interior, reach_of, ncx, ncy, cell_of,
-                    cell_start, sorted_index, out):
-    """Where the spacing changes (a fluid neighbour with another h), dr_a = -beta h_a^2 sum_b V_b
-    grad_a W_ab(max(h_a, h_b)), the zeroth-order sum that a change of spacing leaves non-zero, with the
-    density and velocity carried to first order over the water; not within reach of a wall or below
-    the kernel sum `interior` (the free surface). out[a] = (dx, dy, d rho, d vx, d vy)."""
-    for a in prange(n_fluid):
-        for j in range(5):
-            out[a, j] = 0.0
-        if kernel_sum[a] < interior:
-            continue
-        zx = 0.0
-        zy = 0.0
-        grx = 0.0
-        gry = 0.0
-        guxx = 0.0
-        guxy = 0.0
-        guyx = 0.0
-        guyy = 0.0
-        mixed = False
-        wall = False
-        y_lo, y_hi, x_lo, x_hi = particle_cells(cell_of[a], reach_of[a], ncx, ncy)
-        for yy in range(y_lo, y_hi):
-            for k in range(cell_start[yy * ncx + x_lo], cell_start[yy * ncx + x_hi]):
-                b = sorted_index[k]
-                if b == a:
-                    continue
-                ddx = x[a] - x[b]
-                ddy = y[a] - y[b]
-                r2 = ddx * ddx + ddy * ddy
-                hab = max(h[a], h[b])
-                if r2 >= 4.0 * hab * hab or r2 == 0.0:
-                    continue
-                if b >= n_fluid:
-                    wall = True
-                    continue
-                if h[b] != h[a]:
-                    mixed = True
-                t = 1.0 - 0.5 * np.sqrt(r2) / hab
-                g = -5.0 * NORM_2D / (hab * hab * hab * hab) * t * t * t * mass[b] / rho[b]
-                zx += g * ddx
-                zy += g * ddy
-                grx += (rho[b] - rho[a]) * g * ddx
-                gry += (rho[b] - rho[a]) * g * ddy
-                guxx += (vx[b] - vx[a]) * g * ddx
-                guxy += (vx[b] - vx[a]) * g * ddy
-                guyx += (vy[b] - vy[a]) * g * ddx
-                guyy += (vy[b] - vy[a]) * g * ddy
-        if wall or not mixed:
-            continue
-        dxa = -beta * h[a] * h[a] * zx
-        dya = -beta * h[a] * h[a] * zy
-        out[a, 0] = dxa
-        out[a, 1] = dya
-        out[a, 2] = 0.0 if NO_DENSITY_CARRY else grx * dxa + gry * dya
-        out[a, 3] = guxx * dxa + guxy * dya
-        out[a, 4] = guyx * dxa + guyy * dya

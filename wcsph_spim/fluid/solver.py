@@ -13,9 +13,7 @@ from ..core import FluidParameters, SimulationError
 from ..state import FluidRates, ParticleState
 from . import equations as eq
 from . import particle_passes as passes
-from .shifting import interface_shift, shifting_displacements
-import os
-INTERFACE_SHIFT = float(os.environ.get('WCSPH_INTERFACE_SHIFT', '0'))
+from .shifting import shifting_displacements
 from .neighbours import CellGrid
 
 # cells of size h visited 2 around a particle's (5 x 5) instead of 2h and 1 (3 x 3): 25 h^2 of
@@ -32,7 +30,7 @@ class FluidSolver:
         self.rates = FluidRates.allocate(state.n_fluid, n_groups)
         # cells of the finest h; a particle visits its support (docs/NUMERICS-notes.md item 28)
         self.h_min, h_max = float(state.h.min()), float(state.h.max())
-        self.h_uniform = self.h_min if h_max == self.h_min else 0.0     # 0: the pairs take their mean h
+        self.h_uniform = self.h_min if h_max == self.h_min else 0.0     # 0: a pair takes the coarser of its two h
         self.grid = CellGrid.for_particles(*domain, state.h, cells_per_support=CELL_REACH)
         self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
         nf = state.n_fluid
@@ -132,20 +130,6 @@ class FluidSolver:
         asks for it, on a fresh cell list with the last evaluation's kernel sums: positions, and the
         density and velocity they carry to first order. The level-n copy, if it holds the present
         state, moves too."""
-        if self.h_uniform == 0.0 and INTERFACE_SHIFT > 0.0:     # trial: regularise the spacing changes
-            s, r = self.state, self.rates
-            self._build_cell_list()
-            if self._shift is None:
-                self._shift = np.zeros((s.n_fluid, 5))
-            interface_shift(s.n_fluid, s.x, s.y, s.vx, s.vy, s.mass, s.rho, s.h, r.kernel_sum, INTERFACE_SHIFT, 0.95,
-                            *self.grid.args(), self._shift)
-            nf = s.n_fluid
-            for j, name in enumerate(("x", "y", "rho", "vx", "vy")):
-                getattr(s, name)[:nf] += self._shift[:, j]
-                if self._saved_is_present:
-                    np.copyto(self._saved[name], getattr(s, name)[:nf])
-            self._extremes = None
-            return
         if self._shift is None:
             return
         s, r, p = self.state, self.rates, self.params

@@ -25,7 +25,7 @@ from ..case.loader import CaseError
 
 FILE = "checkpoint.h5"
 FORMAT = "wcsph-spim checkpoint"
-VERSION = 2          # 2: particles carry their smoothing length h
+VERSION = 2          # 2: particles carry their smoothing length h and start number (ident)
 
 # the state that matters, per kind of object; everything else is rebuilt from the case or
 # recomputed by the next step (the level-n copy, the neighbour pack, the cell list)
@@ -34,7 +34,7 @@ SYSTEMS_FIELDS = ("rates_current", "group_impulse")
 STATS_FIELDS = ("steps", "dt_min_s", "dt_max_s", "max_density_deviation", "max_density_deviation_all",
                 "max_penetrations", "min_jacobian", "max_solid_substeps", "wall_time_s", "t_s")
 FLUID_FIELDS = ("evaluations", "_kernel_sum_ready")
-PARTICLE_FIELDS = ("x", "y", "vx", "vy", "rho", "p", "mass", "h", "group", "dummy_ax", "dummy_ay")
+PARTICLE_FIELDS = ("x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident", "group", "dummy_ax", "dummy_ay")
 RATE_FIELDS = ("ax", "ay", "drho", "kernel_sum", "free_surface", "group_accel")   # an integrator may reuse them
 MOTION_FIELDS = ("now",)                       # a body's kinematics; free fall also its level n
 FREE_FALL_FIELDS = ("now", "_n")

@@ -56,6 +56,8 @@ class ParticleFieldWriter:
             g.create_dataset("pressure_Pa", data=state.p)
             g.create_dataset("density_kg_per_m3", data=state.rho)
             g.create_dataset("kind", data=kind)
+            g.create_dataset("particle_id", data=state.ident)
+            g.create_dataset("smoothing_length_m", data=state.h)
         self.times.append(t_s)
         self._write_index()
 
@@ -82,6 +84,8 @@ class ParticleFieldWriter:
 {self._attr("pressure_Pa", "Scalar", f"{n}", f"{frame}/pressure_Pa")}
 {self._attr("density_kg_per_m3", "Scalar", f"{n}", f"{frame}/density_kg_per_m3")}
 {self._attr("kind", "Scalar", f"{n}", f"{frame}/kind", dtype="Int", precision=1)}
+{self._attr("particle_id", "Scalar", f"{n}", f"{frame}/particle_id", dtype="Int", precision=8)}
+{self._attr("smoothing_length_m", "Scalar", f"{n}", f"{frame}/smoothing_length_m")}
       </Grid>""")
         text = ("<?xml version=\"1.0\"?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n"
                 "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
