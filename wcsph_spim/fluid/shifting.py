@@ -22,9 +22,8 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
     corners of a still tank (bottom pressure 5 % low), without them and unprojected it entered the
     walls (VALIDATION.md, "Wall pressure").
     out[a] = (dx, dy, d rho, d vx, d vy): the displacement and the first-order change of density and
-    velocity it carries, grad(phi) . dr with grad(phi)_a = sum_b (phi_b - phi_a) grad_a W_ab V_b (density
-    over fluid and dummies, whose Adami density continues the hydrostatic field; velocity over the
-    fluid), so that a shifted particle takes the field of the place it moves to."""
+    velocity it carries, grad(phi) . dr with grad(phi)_a = sum_b (phi_b - phi_a) grad_a W_ab V_b over the
+    water, so that a shifted particle takes the field of the place it moves to."""
     r2max = 4.0 * h * h
     inv_h = 1.0 / h
     grad_norm = -5.0 * NORM_2D / (h * h * h * h)
@@ -74,11 +73,10 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
                 sy += f * ddy
                 grx += (rho[b] - rho[a]) * g * ddx
                 gry += (rho[b] - rho[a]) * g * ddy
-                if b < n_fluid:
-                    guxx += (vx[b] - vx[a]) * g * ddx
-                    guxy += (vx[b] - vx[a]) * g * ddy
-                    guyx += (vy[b] - vy[a]) * g * ddx
-                    guyy += (vy[b] - vy[a]) * g * ddy
+                guxx += (vx[b] - vx[a]) * g * ddx
+                guxy += (vx[b] - vx[a]) * g * ddy
+                guyx += (vy[b] - vy[a]) * g * ddx
+                guyy += (vy[b] - vy[a]) * g * ddy
         dxa = scale * sx
         dya = scale * sy
         if kernel_sum[a] < interior:

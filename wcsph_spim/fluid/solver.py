@@ -90,7 +90,7 @@ class FluidSolver:
         if self._extremes is None:        # the guard and the next step's dt read the same state
             s, r = self.state, self.rates
             self._extremes = passes.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0,
-                                               r.free_surface, *self._extremes_scratch)
+                                                   r.free_surface, *self._extremes_scratch)
         return self._extremes
 
     def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
@@ -115,7 +115,7 @@ class FluidSolver:
         """phi = phi^n + dt F; `final`: the step's last update, whose result is the next level n."""
         s, r, n = self.state, self.rates, self._saved
         passes.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
-                        s.x, s.y, s.vx, s.vy, s.rho, final)
+                            s.x, s.y, s.vx, s.vy, s.rho, final)
         self._saved_is_present = final
         self._extremes = None
 
@@ -130,9 +130,8 @@ class FluidSolver:
         vmax = self.extremes()[0]
         self._build_cell_list()
         shifting_displacements(s.n_fluid, s.x, s.y, s.vx, s.vy, s.mass, s.rho, r.kernel_sum, p.h, p.dx,
-                                  p.shift_cfl * vmax / p.c0,
-                                  p.shift_r, p.shift_exponent, p.surface_threshold, p.shift_interior,
-                                  *self.grid.args(), self._shift)
+                               p.shift_cfl * vmax / p.c0, p.shift_r, p.shift_exponent, p.surface_threshold,
+                               p.shift_interior, *self.grid.args(), self._shift)
         nf = s.n_fluid
         for j, name in enumerate(("x", "y", "rho", "vx", "vy")):
             getattr(s, name)[:nf] += self._shift[:, j]
