@@ -50,7 +50,7 @@ def test_convergence_sweep_writes_tables_and_picture_and_resumes(cases_dir, tmp_
     (out / "dx0.1_cfl0.25" / "summary.json").unlink()
     resumed = sweep(cases_dir, out, 1)
     assert resumed.output.count("skip") == 3 and "done" in resumed.output
-    # --jobs 2 gives the same errors (gathers: results do not depend on threads or processes)
+    # --jobs 2 gives the same errors (no kernel's result depends on threads or processes)
     parallel = sweep(cases_dir, tmp_path / "sweep2", 2)
     assert parallel.exit_code == 0, parallel.output
     key = "front_x_m vs Koshizuka & Oka 1996 experiment [relative L2]"

@@ -112,7 +112,8 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     the pair's share to both: half the pairs of a gather, 1.85 x faster on one thread. Rows are
     dealt out in strips of `reach` rows: a strip writes its own rows and the `reach` above, so the
     even strips run in parallel, then the odd ones. Each sum is added in the same order whatever the
-    number of threads (tests/fluid/test_equations_brute_force.py checks against all pairs).
+    number of threads (docs/NUMERICS-notes.md item 29; tests/fluid/test_equations_brute_force.py
+    checks against all pairs).
     """
     r2max = 4.0 * h * h
     eps = 0.01 * h * h
