@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
