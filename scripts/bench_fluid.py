@@ -77,7 +77,7 @@ def main() -> None:
         s, r, p = solver.state, solver.rates, solver.params
         g = solver.grid
         parts = {
-            "cell list": lambda: g.build(s.x, s.y),
+            "cell list": lambda: g.build(s.x, s.y, s.h),
             "fluid_pressure": lambda: eq.fluid_pressure(s.n_fluid, s.rho, r.kernel_sum, p.c0, p.rho0,
                                                         p.surface_threshold, s.p, r.free_surface),
             "dummy_pressure": lambda: eq.dummy_pressure(s.n_fluid, s.x, s.y, s.rho, s.p, s.h, solver.h_uniform, p.c0,

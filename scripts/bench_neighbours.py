@@ -155,7 +155,7 @@ def main() -> None:
     nf, h = s.n_fluid, p.h
     vmax = solver.extremes()[0]
     dt = solver.stable_dt(loop.cfl)
-    cells = best(lambda: solver.grid.build(s.x, s.y))
+    cells = best(lambda: solver.grid.build(s.x, s.y, s.h))
     rates = best(solver.pair_rates)
     print(f"cell list (cells of h, 5 x 5): build {1e3 * cells:.3f} ms + fluid_rates {1e3 * rates:.3f} ms "
           f"= {1e3 * (cells + rates):.3f} ms per evaluation")

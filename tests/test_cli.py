@@ -1,5 +1,6 @@
 """The command line as a user meets it: exit codes, messages, and what is (not) written."""
 
+import csv
 import json
 import subprocess
 import sys
@@ -204,3 +205,23 @@ def test_a_wheel_carries_the_cases_and_the_reference_data_they_name(tmp_path):
     for case in (ROOT / "cases").glob("*.yaml"):
         for ref in yaml.safe_load(case.read_text()).get("references") or []:
             assert "wcsph_spim/reference/" + ref["file"].split("/")[-1] in names, (case.name, ref["file"])
+
+
+def test_convergence_sweeps_the_refinement_boxes_fine_spacing(cases_dir, tmp_path):
+    box = "discretisation.refinement=[{dx_m: 0.025, x_min_m: 0.3, x_max_m: 0.7, y_min_m: 0.3, y_max_m: 0.7}]"
+    result = runner.invoke(app, ["convergence", str(cases_dir / "hydrostatic_tank.yaml"), "--set", "discretisation.dx_m=0.05",
+                                 "--set", box, "--fine-dx", "0.025", "--fine-dx", "0.0125", "--end-time", "0.005",
+                                 "--set", "output.field_interval_s=null", "--out", str(tmp_path / "sweep")])
+    assert result.exit_code == 0, result.output
+    with open(tmp_path / "sweep" / "convergence.csv") as fh:
+        table = list(csv.DictReader(fh))
+    assert [float(r["fine_dx_m"]) for r in table] == [0.025, 0.0125]
+    levels = table[1]["fluid_particles_by_spacing_m"]
+    assert "@0.0125" in levels and "@0.025" in levels and levels.endswith("@0.05")
+    summary = json.loads((tmp_path / "sweep" / "fine0.0125_cfl0.25" / "summary.json").read_text())
+    assert summary["dx_m"] == pytest.approx(0.05) and summary["dx_min_m"] == pytest.approx(0.0125)
+    uniform = runner.invoke(app, ["convergence", str(cases_dir / "hydrostatic_tank.yaml"), "--fine-dx", "0.01",
+                                  "--out", str(tmp_path / "no_box")])
+    assert uniform.exit_code == 2 and "has no refinement box" in uniform.output
+    both = runner.invoke(app, ["convergence", str(cases_dir / "hydrostatic_tank.yaml"), "--dx", "0.1", "--fine-dx", "0.05"])
+    assert both.exit_code == 2 and "one of the two" in both.output

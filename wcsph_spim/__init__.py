@@ -1,1 +1,12 @@
+"""wcsph-spim: WCSPH water with ES-PIM elastic solids, coupled through dummy particles."""
+
+import os as _os
+
+# numba's threads do this package's parallel work; BLAS threads that a library call wakes (a dot
+# product over 10^4 or more entries) stay spinning for a while and take the cores from numba's:
+# case 3 with 8,330 solid nodes ran every numba kernel 2-20 x slower (BENCHMARKS.md). One BLAS
+# thread unless the user asks otherwise; effective when this package is imported before numpy.
+for _name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    _os.environ.setdefault(_name, "1")
+
 __version__ = "0.1.0"

@@ -123,7 +123,9 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
     s = result.summary
     parts = [f"{s['steps']} steps, {s['simulated_time_s']:.6g} s simulated in {s['wall_time_s']:.1f} s wall"]
     if "particles" in s:
-        parts.append(f"{s['particles']['fluid']} fluid + {s['particles']['dummy']} dummy particles, "
+        levels = s.get("fluid_particles_by_spacing_m", {})
+        graded = f" ({', '.join(f'{n} at dx {dx} m' for dx, n in levels.items())})" if len(levels) > 1 else ""
+        parts.append(f"{s['particles']['fluid']} fluid{graded} + {s['particles']['dummy']} dummy particles, "
                      f"max |rho-rho0|/rho0 = {s['max_density_deviation']:.3g}")
     for solid in s.get("solids", []):
         parts.append(f"solid {solid['name']}: {solid['nodes']} nodes, <= {solid['max_substeps_per_step']} substeps")
@@ -252,7 +254,9 @@ def _snapshot_options(at: Optional[str], region: Optional[str], size: str):
 
 @app.command()
 def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
-                dx: List[float] = typer.Option(..., "--dx", help="particle spacing [m] (repeatable)"),
+                dx: Optional[List[float]] = typer.Option(None, "--dx", help="particle spacing [m] (repeatable)"),
+                fine_dx: Optional[List[float]] = typer.Option(
+                    None, "--fine-dx", help="fine spacing of every refinement box [m] (repeatable; the case's dx kept)"),
                 cfl: Optional[List[float]] = typer.Option(None, "--cfl", help="adaptive step with this CFL (repeatable)"),
                 dt: Optional[List[float]] = typer.Option(None, "--dt", help="fixed time step [s] (repeatable)"),
                 set_: Optional[List[str]] = SetOption, end_time: Optional[float] = EndOption,
@@ -265,12 +269,26 @@ def convergence(case: Path = typer.Argument(..., help="case file (YAML)"),
 
     policies = [f"cfl={c:g}" for c in (cfl or [])] + [f"dt={d:g}" for d in (dt or [])]
     sets = list(set_ or []) + ([f"time.end_time_s={end_time!r}"] if end_time is not None else [])
-    for d in dx:
-        loaded = _load(case, sets + [f"discretisation.dx_m={d!r}"], None, None)   # validate every run first
+    if bool(dx) == bool(fine_dx):
+        err.print("[red]error:[/red] give --dx (the spacing) or --fine-dx (the refinement boxes' fine spacing), "
+                  "one of the two", highlight=False)
+        raise typer.Exit(2)
+    fields = ("discretisation.dx_m",)
+    if fine_dx:
+        boxes = len(_load(case, sets, None, None).case.discretisation.refinement)
+        if not boxes:
+            err.print(escape(f"error: {case}: --fine-dx sweeps discretisation.refinement[].dx_m, and the case "
+                             f"has no refinement box"), highlight=False)
+            raise typer.Exit(2)
+        fields = cv.refinement_fields(boxes)
+    spacings = list(dx or fine_dx)
+    for d in spacings:
+        loaded = _load(case, sets + [f"{f}={d!r}" for f in fields], None, None)   # validate every run first
     target = out_dir if out_dir is not None else Path("runs") / f"{loaded.case.name}_convergence"
     target.mkdir(parents=True, exist_ok=True)
-    runs = cv.plan(loaded.path.resolve(), list(dx), list(cfl or []), list(dt or []), sets, target)
-    err.print(escape(f"{len(runs)} runs ({len(dx)} dx x {max(len(policies), 1)} step policies) in {target}"),
+    runs = cv.plan(loaded.path.resolve(), spacings, list(cfl or []), list(dt or []), sets, target, fields)
+    kind = "fine dx" if fine_dx else "dx"
+    err.print(escape(f"{len(runs)} runs ({len(spacings)} {kind} x {max(len(policies), 1)} step policies) in {target}"),
               highlight=False)
     summaries = cv.run_sweep(runs, jobs=jobs, scheduler=scheduler, log=lambda m: err.print(escape(m), highlight=False))
     header, rows, notes = cv.tabulate(summaries, runs)

@@ -57,7 +57,7 @@ class KineticEnergyProbeValue:
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
         nf = s.n_fluid
-        return [0.5 * float(np.dot(s.mass[:nf], s.vx[:nf] ** 2 + s.vy[:nf] ** 2))]
+        return [0.5 * float((s.mass[:nf] * (s.vx[:nf] ** 2 + s.vy[:nf] ** 2)).sum())]   # no BLAS dot (__init__.py)
 
 
 @dataclass
@@ -69,7 +69,7 @@ class FluidMomentumValue:
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
         nf = s.n_fluid
-        return [float(np.dot(s.mass[:nf], s.vx[:nf])), float(np.dot(s.mass[:nf], s.vy[:nf]))]
+        return [float((s.mass[:nf] * s.vx[:nf]).sum()), float((s.mass[:nf] * s.vy[:nf]).sum())]
 
 
 @dataclass

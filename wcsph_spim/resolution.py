@@ -88,16 +88,26 @@ class Resolution:
     def h_at(self, x, y) -> np.ndarray:
         return self.h_ratio * self.spacing_at(x, y)
 
-    def lattice(self, x_min: float, x_max: float, y_min: float, y_max: float) -> tuple[np.ndarray, ...]:
-        """(x, y, spacing) of the start lattice filling the rectangle: coarse cells (i + 1/2) dx from
-        its lower-left corner, each filled at the spacing of its centre's level."""
+    def _coarse_cells(self, x_min: float, x_max: float, y_min: float, y_max: float):
         dx = self.dx_m
         nx = int(round((x_max - x_min) / dx))
         ny = int(round((y_max - y_min) / dx))
         cx = x_min + (np.arange(nx) + 0.5) * dx
         cy = y_min + (np.arange(ny) + 0.5) * dx
         gx, gy = (a.ravel() for a in np.meshgrid(cx, cy))
-        spacing = self.spacing_at(gx, gy)
+        return gx, gy, self.spacing_at(gx, gy)
+
+    def counts(self, x_min: float, x_max: float, y_min: float, y_max: float) -> dict:
+        """{spacing [m]: particles} of the start lattice filling the rectangle, without building it."""
+        _, _, spacing = self._coarse_cells(x_min, x_max, y_min, y_max)
+        levels, cells = np.unique(spacing, return_counts=True)
+        return {float(s): int(c) * int(round(self.dx_m / s)) ** 2 for s, c in zip(levels, cells)}
+
+    def lattice(self, x_min: float, x_max: float, y_min: float, y_max: float) -> tuple[np.ndarray, ...]:
+        """(x, y, spacing) of the start lattice filling the rectangle: coarse cells (i + 1/2) dx from
+        its lower-left corner, each filled at the spacing of its centre's level."""
+        dx = self.dx_m
+        gx, gy, spacing = self._coarse_cells(x_min, x_max, y_min, y_max)
         xs, ys, ss = [], [], []
         for s in np.unique(spacing):
             pick = spacing == s

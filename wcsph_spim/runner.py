@@ -88,6 +88,12 @@ def theory_beside_run(loaded: LoadedCase, out_dir: Path, end_time_s: float, prob
             "stop_time_s": result.info.get("stop_time_s"), "stop_reason": result.info.get("stop_reason")}, errors
 
 
+def by_spacing(spacing: np.ndarray) -> dict:
+    """{"0.0025": count, ...}: particles per spacing [m], finest first."""
+    levels, counts = np.unique(np.round(spacing, 12), return_counts=True)
+    return {f"{s:.6g}": int(c) for s, c in zip(levels, counts)}
+
+
 def fluid_summary(scene, solver: FluidSolver, stats) -> dict:
     state = solver.state
     wall = stats.wall_time_s
@@ -98,6 +104,9 @@ def fluid_summary(scene, solver: FluidSolver, stats) -> dict:
         "fluid_mass_kg_per_m": float(state.mass[: state.n_fluid].sum()),
         "dx_m": scene.params.dx,
         "h_m": scene.params.h,
+        # the water's particles by their spacing (one entry when uniform; the graded lattice's levels)
+        "fluid_particles_by_spacing_m": by_spacing(state.h[: state.n_fluid] / scene.resolution.h_ratio),
+        "dx_min_m": scene.resolution.dx_min_m,
         "max_density_deviation": stats.max_density_deviation,
         "max_density_deviation_with_free_surface": stats.max_density_deviation_all,
         "wall_penetrations": stats.max_penetrations,

@@ -30,7 +30,7 @@ def particles(request):
     group = np.concatenate([np.full(nf, -1), rng.integers(0, 2, nd)]).astype(np.int32)
     h = np.full(n, H) if request.param == "uniform_h" else H * rng.uniform(1.0, 2.0, n)
     grid = CellGrid.for_particles(-0.01, 0.31, -0.01, 0.31, h, cells_per_support=2)   # the solver's cells
-    grid.build(x, y)
+    grid.build(x, y, h)
     return dict(nf=nf, x=x, y=y, vx=vx, vy=vy, rho=rho, p=p, mass=mass, group=group, grid=grid, h=h,
                 h_uniform=H if request.param == "uniform_h" else 0.0,
                 dummy_ax=rng.normal(0.0, 5.0, nd), dummy_ay=rng.normal(0.0, 5.0, nd))
@@ -177,3 +177,18 @@ def test_shepard_probe_equals_the_all_particles_average(particles):
     sw = w.sum(axis=1)
     want = np.where(sw > 0, (w @ s["p"][:nf]) / np.where(sw > 0, sw, 1), 0.0)
     close(out, want)
+
+
+def test_fluid_pairs_conserve_momentum_with_any_mix_of_smoothing_lengths(particles):
+    """A pair's force takes one h (the coarser) from both ends, so fluid-fluid forces cancel pairwise:
+    sum_a m_a (a_a - g - what the dummies do) = 0 to round-off, graded h or not (issue 17's
+    'symmetric pair interaction, so momentum stays exact')."""
+    s = particles
+    nf = s["nf"]
+    ax, ay, _, _, group_accel = kernel_rates(s, s["p"])
+    m = s["mass"][:nf]
+    fluid_x = ax - GX - group_accel[:, :, 0].sum(axis=1)
+    fluid_y = ay - GY - group_accel[:, :, 1].sum(axis=1)
+    scale = np.abs(m * fluid_x).sum() + np.abs(m * fluid_y).sum()
+    assert scale > 0.0
+    assert abs((m * fluid_x).sum()) < 1e-12 * scale and abs((m * fluid_y).sum()) < 1e-12 * scale

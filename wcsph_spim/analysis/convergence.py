@@ -26,21 +26,31 @@ class SweepRun:
     policy: str                 # "cfl=0.25" or "dt=2e-07"
     overrides: tuple[str, ...]
     folder: str
+    # the case fields the swept spacing sets: dx, or the fine spacing of every refinement box
+    spacing_fields: tuple[str, ...] = ("discretisation.dx_m",)
 
     @property
     def all_overrides(self) -> list[str]:
         kind, value = self.policy.split("=")
         step = [f"time.cfl={value}", "time.fixed_dt_s=null"] if kind == "cfl" else [f"time.fixed_dt_s={value}"]
-        return list(self.overrides) + [f"discretisation.dx_m={self.dx_m}"] + step
+        return list(self.overrides) + [f"{f}={self.dx_m}" for f in self.spacing_fields] + step
+
+
+def refinement_fields(n_boxes: int) -> tuple[str, ...]:
+    """The fields a sweep of the fine spacing sets: every refinement box's dx_m."""
+    return tuple(f"discretisation.refinement.{i}.dx_m" for i in range(n_boxes))
 
 
 def plan(case_file: Path, dxs: list[float], cfls: list[float], dts: list[float], overrides: list[str],
-         out_dir: Path) -> list[SweepRun]:
+         out_dir: Path, spacing_fields: tuple[str, ...] = ("discretisation.dx_m",)) -> list[SweepRun]:
+    """One run per spacing and step policy; `spacing_fields` from `refinement_fields` sweeps the
+    refinement boxes' fine spacing (folders fine<dx>_...) with the case's dx kept."""
     policies = [f"cfl={c:g}" for c in cfls] + [f"dt={d:g}" for d in dts]
     if not policies:
         policies = ["cfl=0.25"]
+    prefix = "dx" if spacing_fields == ("discretisation.dx_m",) else "fine"
     return [SweepRun(str(case_file), dx, pol, tuple(overrides),
-                     str(out_dir / f"dx{dx:g}_{pol.replace('=', '')}"))
+                     str(out_dir / f"{prefix}{dx:g}_{pol.replace('=', '')}"), tuple(spacing_fields))
             for dx in sorted(dxs, reverse=True) for pol in policies]
 
 
@@ -134,13 +144,16 @@ def tabulate(summaries: list[dict], runs: list[SweepRun]) -> tuple[list[str], li
         for e in s.get("errors", []):
             if _error_key(e) not in keys:
                 keys.append(_error_key(e))
-    header = ["dx_m", "step_policy", "fluid_particles", "solid_nodes", "steps", "wall_time_s",
-              "particle_steps_per_s"] + [f"{k} [relative L2]" for k in keys] + [f"{k} [peak error]" for k in keys]
+    fine = bool(runs) and runs[0].spacing_fields != ("discretisation.dx_m",)
+    header = ["fine_dx_m" if fine else "dx_m", "step_policy", "fluid_particles", "fluid_particles_by_spacing_m",
+              "solid_nodes", "steps", "wall_time_s", "particle_steps_per_s"] \
+        + [f"{k} [relative L2]" for k in keys] + [f"{k} [peak error]" for k in keys]
     rows = []
     for s, r in zip(summaries, runs):
         errs = {_error_key(e): e for e in s.get("errors", [])}
         nodes = sum(x["nodes"] for x in s.get("solids", []))
-        rows.append([r.dx_m, r.policy, s.get("particles", {}).get("fluid", 0), nodes, s["steps"],
+        levels = " ".join(f"{n}@{dx}" for dx, n in s.get("fluid_particles_by_spacing_m", {}).items())
+        rows.append([r.dx_m, r.policy, s.get("particles", {}).get("fluid", 0), levels, nodes, s["steps"],
                      round(s["wall_time_s"], 3), s.get("particle_steps_per_s")]
                     + [errs.get(k, {}).get("relative_l2") for k in keys]
                     + [errs.get(k, {}).get("peak_relative_error") for k in keys])
@@ -213,7 +226,7 @@ def plot_error_vs_runtime(out_dir: Path, header: list[str], rows: list[list]) ->
     for r, w_ in zip(rows, wall):
         if np.isfinite(w_) and w_ > 0:
             ax.axvline(w_, color="0.85", linewidth=0.8, zorder=0)
-            ax.text(w_, 1.01, f"dx={r[0]:g}\n{r[1]}", transform=top, fontsize=7, ha="center", va="bottom")
+            ax.text(w_, 1.01, f"{header[0].removesuffix('_m').replace('_', ' ')}={r[0]:g}\n{r[1]}", transform=top, fontsize=7, ha="center", va="bottom")
     ax.set_xlabel("wall time [s]")
     ax.set_ylabel("relative L2 error [-]")
     ax.grid(alpha=0.3, which="both")

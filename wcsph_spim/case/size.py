@@ -74,7 +74,13 @@ def estimate_size(case: Case) -> RunSize:
     nodes = sum(_solid_nodes(s, dx) for s in case.solids)
     if case.fluid is None:
         return RunSize(fluid=0, dummy=0, solid_nodes=nodes, groups=0)
-    fluid = sum(_cells(b.x_max_m - b.x_min_m, dx) * _cells(b.y_max_m - b.y_min_m, dx) for b in case.fluid.blocks)
+    if d.refinement:                 # the graded lattice, counted coarse cell by coarse cell
+        from ..resolution import Resolution
+        resolution = Resolution.build(dx, d.smoothing_length_ratio, d.refinement)
+        fluid = sum(sum(resolution.counts(b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m).values())
+                    for b in case.fluid.blocks)
+    else:
+        fluid = sum(_cells(b.x_max_m - b.x_min_m, dx) * _cells(b.y_max_m - b.y_min_m, dx) for b in case.fluid.blocks)
     t, layers = case.tank, d.resolved_wall_layers
     height = _cells(t.y_max_m - t.y_min_m, dx) + layers
     dummy = 2 * layers * height + layers * _cells(t.x_max_m - t.x_min_m, dx)

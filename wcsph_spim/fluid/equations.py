@@ -106,7 +106,7 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, h_uniform, c0, rh
     fluid exerts on that group is -sum_a m_a group_accel[a, g, :].
     kernel_sum[a] = sum_b V_b W_ab (self included), for the next free-surface detection.
 
-    Smoothing lengths: `h[a]` per particle, a pair taking h_ab = (h_a + h_b) / 2 in W, grad W, the
+    Smoothing lengths: `h[a]` per particle, a pair taking h_ab = max(h_a, h_b) in W, grad W, the
     viscosity and the diffusion, so that every pair term stays symmetric and momentum exact across
     resolutions (docs/NUMERICS-notes.md item 28); `h_uniform` > 0 says every particle has that h (the
     constants are then hoisted out of the pair loop). A particle visits the cells within its own
@@ -185,8 +185,8 @@ def _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sort
     r2max = 4.0 * hh * hh                          # with h_uniform: the pair constants, hoisted
     eps = 0.01 * hh * hh
     inv_h = 1.0 / hh
-    w_norm = NORM_2D * inv_h * inv_h               # W = w_norm t^4 (2q + 1), t = 1 - q/2
-    grad_norm = -5.0 * NORM_2D * inv_h * inv_h * inv_h * inv_h   # grad_a W = grad_norm t^3 r_ab
+    w_norm = NORM_2D / (hh * hh)                   # W = w_norm t^4 (2q + 1), t = 1 - q/2
+    grad_norm = -5.0 * NORM_2D / (hh * hh * hh * hh)   # grad_a W = grad_norm t^3 r_ab
     viscosity = alpha * hh * c0
     diffusion = delta * hh * c0
     acc_x = 0.0
@@ -203,7 +203,7 @@ def _pair_rates_forward(ka, cy, y_hi, x_lo, x_hi, ncx, n_fluid, cell_start, sort
             dx = x_a - pack[kb, 0]
             dy = y_a - pack[kb, 1]
             r2 = dx * dx + dy * dy
-            if h_uniform <= 0.0:                           # the pair's h_ab = (h_a + h_b) / 2
+            if h_uniform <= 0.0:                           # the pair's h_ab = max(h_a, h_b)
                 hh = max(h_a, pack[kb, 8])
                 r2max = 4.0 * hh * hh
             if r2 >= r2max or r2 == 0.0:

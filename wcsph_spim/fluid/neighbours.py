@@ -136,6 +136,34 @@ def count_pairs_within(x, y, radius, reach_of, ncx, ncy, cell_of, cell_start, so
     return k
 
 
+@njit(cache=True, parallel=True)
+def graded_reach(h, cell_of, ncx, ncy, cell_size, block, block_hmax, reach_of):
+    """Each particle's reach in cells when the smoothing length varies (a pair takes the coarser h):
+    2 max(h_a, the largest h in the blocks of `block` x `block` cells around a's) / cell_size. Blocks
+    are at least 2 h_max wide, so every neighbour b (r < 2 max(h_a, h_b) <= 2 h_max) lies in a's block
+    or one beside it: both ends of every pair reach each other, and particles with no coarser water
+    nearby visit only their own support."""
+    nbx = (ncx + block - 1) // block
+    nby = (ncy + block - 1) // block
+    block_hmax[: nbx * nby] = 0.0
+    for i in range(h.size):
+        c = cell_of[i]
+        if c >= 0:
+            k = ((c // ncx) // block) * nbx + (c % ncx) // block
+            block_hmax[k] = max(block_hmax[k], h[i])
+    for i in prange(h.size):
+        c = cell_of[i]
+        if c < 0:
+            continue
+        bx = (c % ncx) // block
+        by = (c // ncx) // block
+        hn = h[i]
+        for yy in range(max(by - 1, 0), min(by + 2, nby)):
+            for xx in range(max(bx - 1, 0), min(bx + 2, nbx)):
+                hn = max(hn, block_hmax[yy * nbx + xx])
+        reach_of[i] = int(np.ceil(2.0 * hn / cell_size - 1e-9))
+
+
 @dataclass
 class CellGrid:
     """A fixed grid of square cells covering the domain, and the arrays of its linked list."""
@@ -152,6 +180,8 @@ class CellGrid:
     sorted_index: np.ndarray
     live_cells: np.ndarray   # [first, last) cells the last build wrote, and its particle count
     reach_of: np.ndarray     # cells each particle visits around its own (its support), at most `reach`
+    block_hmax: np.ndarray | None = None   # graded h: the largest h in each block of `block` x `block` cells
+    block: int = 0
 
     @classmethod
     def covering(cls, x_min: float, x_max: float, y_min: float, y_max: float, cell_size: float,
@@ -171,14 +201,17 @@ class CellGrid:
     @classmethod
     def for_particles(cls, x_min: float, x_max: float, y_min: float, y_max: float, h: np.ndarray,
                       cells_per_support: int) -> "CellGrid":
-        """Cells of 2 h_min / `cells_per_support` (the finest support over that many cells); each
-        particle visits as far as its support with a neighbour of up to twice its h, h_a + h_b <=
-        h_a + min(2 h_a, h_max) (a graded lattice steps by factors of two): `reach_of`, and `reach`
-        the largest."""
-        cell = 2.0 * float(h.min()) / cells_per_support
-        reach_of = np.ceil(2.0 * np.minimum(2.0 * h, h.max()) / cell - 1e-9).astype(np.int64)
-        grid = cls.covering(x_min, x_max, y_min, y_max, cell, h.size, reach=int(reach_of.max()))
-        grid.reach_of[:] = reach_of
+        """Cells of 2 h_min / `cells_per_support` (the finest support over that many cells); `reach`
+        covers the coarsest support. With one h every particle visits `reach`; with several, each
+        build sets every particle's `reach_of` from the coarsest h near it (`graded_reach`)."""
+        h_min, h_max = float(h.min()), float(h.max())
+        cell = 2.0 * h_min / cells_per_support
+        reach = int(np.ceil(2.0 * h_max / cell - 1e-9))
+        grid = cls.covering(x_min, x_max, y_min, y_max, cell, h.size, reach=reach)
+        if h_max > h_min:
+            grid.block = reach
+            nb = (-(-grid.ncx // reach)) * (-(-grid.ncy // reach))
+            grid.block_hmax = np.zeros(nb)
         return grid
 
     @property
@@ -189,11 +222,16 @@ class CellGrid:
     def y_max(self) -> float:
         return self.y0 + self.ncy * self.cell_size
 
-    def build(self, x: np.ndarray, y: np.ndarray) -> int:
-        """Sort particles into cells; returns the number outside the grid."""
-        return build_cell_list(x, y, self.x0, self.y0, 1.0 / self.cell_size, self.reach, self.ncx, self.ncy,
-                               self.cell_of, self.cell_start, self.cell_fill, self.sorted_index,
-                               self.live_cells)
+    def build(self, x: np.ndarray, y: np.ndarray, h: np.ndarray | None = None) -> int:
+        """Sort particles into cells; returns the number outside the grid. A grid `for_particles` of
+        several h needs their `h` to set each particle's reach."""
+        outside = build_cell_list(x, y, self.x0, self.y0, 1.0 / self.cell_size, self.reach, self.ncx, self.ncy,
+                                  self.cell_of, self.cell_start, self.cell_fill, self.sorted_index,
+                                  self.live_cells)
+        if self.block_hmax is not None:
+            graded_reach(h, self.cell_of, self.ncx, self.ncy, self.cell_size, self.block, self.block_hmax,
+                         self.reach_of)
+        return outside
 
     def args(self):
         """The grid as the positional arguments of the kernels that visit a particle's neighbours."""

@@ -48,7 +48,7 @@ class FluidSolver:
     # -- one rate evaluation: three gather passes ------------------------------------------
     def _build_cell_list(self) -> None:
         s = self.state
-        outside = self.grid.build(s.x, s.y)
+        outside = self.grid.build(s.x, s.y, s.h)
         if outside:
             first = int(np.flatnonzero(self.grid.cell_of < 0)[0])
             kind = "fluid" if first < s.n_fluid else "dummy"

@@ -120,9 +120,11 @@ class ElasticSolid:
         self.v[~self.free] = self.carrier_velocity
         du = self._du
         np.multiply(self.v, h, out=du)
-        self.external_work += float(np.vdot(f_ext, du))
+        # element-wise products and sums, not BLAS dot products: BLAS threads woken here every
+        # substep slowed the fluid's numba kernels 2-20 x (wcsph_spim/__init__.py)
+        self.external_work += float((f_ext * du).sum())
         fixed = self.fixed_nodes                # the supports' reaction f_int - f_ext does work too
-        self.support_work += float(np.vdot(self.f_int[fixed] - f_ext[fixed], du[fixed]))
+        self.support_work += float(((self.f_int[fixed] - f_ext[fixed]) * du[fixed]).sum())
         self.u += du
         self.t += h
         self._forces()

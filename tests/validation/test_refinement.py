@@ -1,0 +1,81 @@
+"""Slow validation of `discretisation.refinement` (issue 17; VALIDATION.md, "Resolution where the
+slam is"): a refined run against the uniform run at its fine spacing, and the still tank with a
+band. Bars not met are strict xfails stating the numbers."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import CASES, bar_not_met
+from wcsph_spim.case.loader import load_case
+from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.runner import run_case
+
+pytestmark = pytest.mark.slow
+WEDGE_BOX = "[{dx_m: %s, x_min_m: -0.7, x_max_m: 0.7, y_min_m: -0.2, y_max_m: 0.3}]"
+TANK_BOX = "[{dx_m: 0.01, x_min_m: 0.3, x_max_m: 0.7, y_min_m: 0.3, y_max_m: 0.7}]"
+
+
+def run(tmp_path_factory, case, overrides):
+    out = tmp_path_factory.mktemp(case.split(".")[0])
+    result = run_case(load_case(CASES / case, overrides + ["output.field_interval_s=null"]), out)
+    assert result.completed and result.summary["wall_penetrations"] == 0
+    return result.summary, read_probe_csv(out / "probes.csv")
+
+
+@pytest.fixture(scope="module")
+def scolan_pair(tmp_path_factory):
+    """Case 3 at dx 0.02 far and 0.01 within 0.1 m of the wedge, and uniform at 0.01."""
+    refined = run(tmp_path_factory, "scolan_wedge.yaml",
+                  ["discretisation.dx_m=0.02", f"discretisation.refinement={WEDGE_BOX % 0.01}"])
+    uniform = run(tmp_path_factory, "scolan_wedge.yaml", ["discretisation.dx_m=0.01"])
+    return refined, uniform
+
+
+def test_refined_slam_reproduces_the_uniform_run_at_its_fine_spacing(scolan_pair):
+    """B's history within 2 % of the uniform run's (issue 17's bar, here at a fine spacing the fast
+    machine can afford twice), with at most half its particles."""
+    (s_ref, h_ref), (s_uni, h_uni) = scolan_pair
+    t = h_uni["time_s"]
+    b_ref = np.interp(t, h_ref["time_s"], h_ref["B_deflection_m"])
+    diff = np.sqrt(np.mean((b_ref - h_uni["B_deflection_m"]) ** 2) / np.mean(h_uni["B_deflection_m"] ** 2))
+    print(f"B history refined vs uniform: {diff:.4f}; particles {s_ref['particles']['fluid']} / "
+          f"{s_uni['particles']['fluid']}; wall {s_ref['wall_time_s']:.1f} / {s_uni['wall_time_s']:.1f} s")
+    assert diff < 0.02
+    assert s_ref["particles"]["fluid"] < 0.5 * s_uni["particles"]["fluid"]
+    assert set(s_ref["fluid_particles_by_spacing_m"]) == {"0.01", "0.02"}
+
+
+def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
+    (_, h_ref), (_, h_uni) = scolan_pair
+    ratio = h_ref["C_load_pressure_Pa"].max() / h_uni["C_load_pressure_Pa"].max()
+    print(f"C load peak refined / uniform: {ratio:.3f}")
+    assert ratio == pytest.approx(1.0, abs=0.10)
+
+
+@pytest.fixture(scope="module")
+def tanks(tmp_path_factory):
+    refined = run(tmp_path_factory, "hydrostatic_tank.yaml",
+                  ["discretisation.dx_m=0.02", f"discretisation.refinement={TANK_BOX}"])
+    uniform = run(tmp_path_factory, "hydrostatic_tank.yaml", ["discretisation.dx_m=0.02"])
+    return refined, uniform
+
+
+def test_still_tank_with_a_band_settles_at_least_as_well_as_the_uniform_tank(tanks):
+    (_, h_ref), (_, h_uni) = tanks
+    ke_ref, ke_uni = h_ref["fluid_kinetic_energy_J_per_m"][-1], h_uni["fluid_kinetic_energy_J_per_m"][-1]
+    print(f"KE at 5 s: refined {ke_ref:.3e}, uniform {ke_uni:.3e} J/m")
+    assert ke_ref <= ke_uni
+
+
+@pytest.mark.xfail(strict=True, reason="bar not met: with a factor-two box (coarse dx 0.02) the probes read "
+                   "1.015 / 0.999 / 1.020 (box centre) / 0.994 of rho g depth at 0.98 / 0.75 / 0.50 / 0.25 m "
+                   "(bar 1 %; the uniform tank 1.010 / 1.009 / 1.002 / 1.006): VALIDATION.md, 'Resolution "
+                   "where the slam is'")
+def test_still_tank_with_a_band_reads_rho_g_depth_within_one_percent(tanks):
+    (_, h_ref), _ = tanks
+    settled = h_ref["time_s"] >= 4.0
+    worst = 0.0
+    for name, y in (("bottom", 0.02), ("depth_0p75m", 0.25), ("depth_0p50m", 0.5), ("depth_0p25m", 0.75)):
+        ratio = h_ref[f"{name}_pressure_Pa"][settled].mean() / (1000.0 * 9.81 * (1.0 - y))
+        worst = max(worst, abs(ratio - 1.0))
+    assert worst < 0.01
