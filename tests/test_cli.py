@@ -217,7 +217,7 @@ def test_convergence_sweeps_the_refinement_boxes_fine_spacing(cases_dir, tmp_pat
         table = list(csv.DictReader(fh))
     assert [float(r["fine_dx_m"]) for r in table] == [0.025, 0.0125]
     levels = table[1]["fluid_particles_by_spacing_m"]
-    assert "@0.0125" in levels and "@0.025" in levels and levels.endswith("@0.05")
+    assert levels == "1024@0.0125 1344@0.025"          # the 0.025 band fills the rest of this small tank
     summary = json.loads((tmp_path / "sweep" / "fine0.0125_cfl0.25" / "summary.json").read_text())
     assert summary["dx_m"] == pytest.approx(0.05) and summary["dx_min_m"] == pytest.approx(0.0125)
     uniform = runner.invoke(app, ["convergence", str(cases_dir / "hydrostatic_tank.yaml"), "--fine-dx", "0.01",

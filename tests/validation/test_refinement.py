@@ -45,11 +45,25 @@ def test_refined_slam_reproduces_the_uniform_run_at_its_fine_spacing(scolan_pair
     assert set(s_ref["fluid_particles_by_spacing_m"]) == {"0.01", "0.02"}
 
 
+def test_refined_slam_load_at_a_matches_the_uniform_run(scolan_pair):
+    """Issue 17's bar: the load at A, mean over the reference window 0.2-1 ms, within 2 % of the
+    uniform run's."""
+    (_, h_ref), (_, h_uni) = scolan_pair
+    window = (h_uni["time_s"] >= 2e-4) & (h_uni["time_s"] <= 1e-3)
+    ratio = (np.interp(h_uni["time_s"][window], h_ref["time_s"], h_ref["A_load_pressure_Pa"]).mean()
+             / h_uni["A_load_pressure_Pa"][window].mean())
+    print(f"A load mean refined / uniform: {ratio:.4f}")
+    assert ratio == pytest.approx(1.0, abs=0.02)
+
+
+@pytest.mark.xfail(strict=True, reason="bar not met: the C load peak of the 0.02 / 0.01 run is 0.928 of the "
+                   "uniform 0.01 run's (bar 2 %; 0.980 at 0.01 / 0.005 against uniform 0.005, 1.004 at "
+                   "0.01 / 0.0025 against uniform 0.0025: VALIDATION.md, 'Resolution where the slam is')")
 def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
     (_, h_ref), (_, h_uni) = scolan_pair
     ratio = h_ref["C_load_pressure_Pa"].max() / h_uni["C_load_pressure_Pa"].max()
-    print(f"C load peak refined / uniform: {ratio:.3f}")
-    assert ratio == pytest.approx(1.0, abs=0.10)
+    print(f"C load peak refined / uniform: {ratio:.4f}")
+    assert ratio == pytest.approx(1.0, abs=0.02)
 
 
 @pytest.fixture(scope="module")
