@@ -247,12 +247,12 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
         ys.append(np.zeros(n))
         groups.append(np.full(n, group, np.int32))
         # the nodes' kernel is that of the water where the solid starts; nodes coarser than that water
-        # would leave gaps in its wall
+        # would leave gaps in its wall (2 % allowed: a mesh rounds its spacing to fit its lengths)
         node_dx = float(resolution.spacing_at(solid.mesh.nodes[:, 0], solid.mesh.nodes[:, 1]).min())
-        if solid.node_spacing > node_dx * (1.0 + 1e-9):
+        if solid.node_spacing > node_dx * 1.02:
             raise MeshError(f"solids.{group - len(bodies) - 1}.mesh.node_spacing_m = {solid.node_spacing:.6g} m is "
                             f"coarser than the water next to the solid ({node_dx:.6g} m, discretisation.refinement); "
-                            f"allowed <= {node_dx:.6g} m")
+                            f"allowed <= {1.02 * node_dx:.6g} m")
         spacing.append(np.full(n, node_dx))
         start += n
     x = np.concatenate(xs)
