@@ -229,6 +229,8 @@ class CellGrid:
                                   self.cell_of, self.cell_start, self.cell_fill, self.sorted_index,
                                   self.live_cells)
         if self.block_hmax is not None:
+            if h is None:
+                raise ValueError("CellGrid.build: a grid of several smoothing lengths needs the particles' h")
             graded_reach(h, self.cell_of, self.ncx, self.ncy, self.cell_size, self.block, self.block_hmax,
                          self.reach_of)
         return outside
