@@ -129,6 +129,8 @@ class BodyLoadProbes:
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = solver.state
+        if self._by_fluid.shape[0] != s.n_fluid:       # splitting and merging change the count
+            self._by_fluid = np.empty((s.n_fluid, 2))
         f = solver.group_forces_by_fluid(self.body.group, self._by_fluid)
         touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
         k = self.body.motion.now

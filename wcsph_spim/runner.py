@@ -33,6 +33,7 @@ from .io.probes_csv import ProbeCSV, read_probe_csv
 from .io.solid_fields import SolidFieldWriter
 from .solid.mesh import MeshError
 from .observers import FieldRecorder, ProbeRecorder, build_probes
+from .adaptivity import SplitMerge
 from .scene import build_scene
 from .timeloop import Interrupted, TimeLoop
 
@@ -94,7 +95,7 @@ def by_spacing(spacing: np.ndarray) -> dict:
     return {f"{s:.6g}": int(c) for s, c in zip(levels, counts)}
 
 
-def fluid_summary(scene, solver: FluidSolver, stats) -> dict:
+def fluid_summary(scene, solver: FluidSolver, stats, adaptivity=None) -> dict:
     state = solver.state
     wall = stats.wall_time_s
     return {
@@ -107,6 +108,10 @@ def fluid_summary(scene, solver: FluidSolver, stats) -> dict:
         # the water's particles by their spacing (one entry when uniform; the graded lattice's levels)
         "fluid_particles_by_spacing_m": by_spacing(state.h[: state.n_fluid] / scene.resolution.h_ratio),
         "dx_min_m": scene.resolution.dx_min_m,
+        # start_lattice: particles keep their start spacing; split_merge: they take the map's where they go
+        "refinement_kind": ("uniform" if scene.resolution.uniform else
+                            "start_lattice" if adaptivity is None else "split_merge"),
+        **({"split_merge": adaptivity.summary()} if adaptivity is not None else {}),
         "max_density_deviation": stats.max_density_deviation,
         "max_density_deviation_with_free_surface": stats.max_density_deviation_all,
         "wall_penetrations": stats.max_penetrations,
@@ -207,7 +212,9 @@ def _build(loaded: LoadedCase):
         raise CaseError(f"{loaded.path}: {exc}") from None
     solver = None
     if scene.params is not None:
-        solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes)
+        r = scene.resolution
+        solver = FluidSolver(scene.params, scene.initial, len(scene.group_names), scene.domain, scene.solid_boxes,
+                             h_range_m=(r.h_ratio * r.dx_min_m, r.h_ratio * r.dx_m))
     return scene, probes, solver
 
 
@@ -231,6 +238,14 @@ def _open_outputs(case, scene, probes, solver, out_dir: Path, resume: bool) -> O
     return Outputs(csv, observers, field_writer, solid_writers)
 
 
+def _split_merge(case, scene) -> SplitMerge | None:
+    sm = case.discretisation.split_merge
+    if sm is None or scene.initial is None:
+        return None
+    return SplitMerge(resolution=scene.resolution, interval_steps=sm.interval_steps,
+                      next_ident=int(scene.initial.ident.max()) + 1)
+
+
 def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Path, progress) -> TimeLoop:
     case = loaded.case
     loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
@@ -239,7 +254,7 @@ def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Pat
                     reorder_interval_steps=case.time.reorder_interval_steps, progress=progress,
                     track_impulse=any(p.kind == "impulse" for p in case.probes),
                     checkpoint_interval_steps=case.output.checkpoint_interval_steps,
-                    integrator=INTEGRATORS[case.time.integrator]())
+                    integrator=INTEGRATORS[case.time.integrator](), adaptivity=_split_merge(case, scene))
     meta = {"case": _comparable(case), "case_file": str(loaded.path), "overrides": list(loaded.overrides)}
     loop.checkpoint = lambda lp: write_checkpoint(out_dir, lp, {**meta, "t_s": lp.t_s, "step": lp.step})
     return loop
@@ -323,7 +338,7 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
         "rhs_evaluations": solver.evaluations if solver is not None else 0,
         "dt_min_s": stats.dt_min_s if stats.steps else None,
         "dt_max_s": stats.dt_max_s if stats.steps else None,
-        **(fluid_summary(scene, solver, stats) if solver is not None else {}),
+        **(fluid_summary(scene, solver, stats, loop.adaptivity) if solver is not None else {}),
         **({"solids": [solid_summary(b, stats) for b in scene.solids]
                        + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
            if scene.solids or scene.elastic else {}),

@@ -27,6 +27,8 @@ class ParticleState:
     h: np.ndarray = field(default=None)         # smoothing length of each particle [m]
     ident: np.ndarray = field(default=None)     # particle number at the start (follows a particle through sorts)
 
+    FLUID_FIELDS = ("x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident")   # what a fluid particle carries
+
     def __post_init__(self) -> None:
         n_dummy = self.x.size - self.n_fluid
         if self.h is None:
@@ -49,7 +51,7 @@ class ParticleState:
     def permute_fluid(self, order: np.ndarray) -> None:
         """Reorder the fluid particles (dummy particles keep their indices)."""
         nf = self.n_fluid
-        for name in ("x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident"):
+        for name in self.FLUID_FIELDS:
             arr = getattr(self, name)
             arr[:nf] = arr[:nf][order]
 

@@ -60,6 +60,7 @@ class TimeLoop:
     checkpoint_interval_steps: int | None = None
     checkpoint: Callable[["TimeLoop"], None] | None = None   # writes the state (io/checkpoint.py)
     integrator: object = field(default_factory=PredictEvaluateCorrect)   # integrators.py
+    adaptivity: object | None = None   # adaptivity.SplitMerge: split and merge every interval_steps; None: off
 
     def __post_init__(self) -> None:
         self.systems = Systems(fluid=self.solver, bodies=self.bodies, elastic=self.elastic, solids=self.solids,
@@ -180,8 +181,26 @@ class TimeLoop:
             self.progress(stats.t_s, self.step)
         return stats
 
+    def resize_fluid(self, delta: int) -> None:
+        """The fluid count changed by `delta` (splitting, merging, a restored checkpoint): every dummy
+        index moves with it."""
+        for body in list(self.bodies) + list(self.elastic):
+            body.start += delta
+            body.stop += delta
+
+    def _adapt(self) -> None:
+        """A split-and-merge pass; when it changed the water, the particles are cell-ordered and the
+        rates evaluated afresh (the next step's F(phi^n))."""
+        if not self.adaptivity.adapt(self.solver):
+            return
+        self.resize_fluid(self.adaptivity.last_delta)
+        self.solver.sort_fluid_by_cell()
+        self.systems.evaluate()
+
     def _one_step(self, eps: float) -> None:
         solver, stats = self.solver, self.stats
+        if self.adaptivity is not None and self.step > 0 and self.step % self.adaptivity.interval_steps == 0:
+            self._adapt()
         if solver is not None and self.step % self.reorder_interval_steps == 0 and self.step > 0:
             solver.sort_fluid_by_cell()           # the rates are permuted with the particles
         self.integrator.prepare(self.systems)

@@ -59,6 +59,9 @@ def split_run(case: Path, overrides: list[str], t_mid: float, t_end: float, root
 @pytest.mark.parametrize("case,overrides,t_mid,t_end", [
     (DAM, ["discretisation.dx_m=0.1"], 0.1, 0.2),
     (WEDGE, ["discretisation.dx_m=0.04", "output.field_interval_s=1e-4"], 2e-4, 4e-4),   # fluid + elastic solid
+    (DAM, ["discretisation.dx_m=0.1", "discretisation.split_merge={interval_steps: 5}",    # the count changes
+           "discretisation.refinement=[{dx_m: 0.05, x_min_m: 0.6, x_max_m: 1.6, y_min_m: 0.6, y_max_m: 1.6}]",
+           "output.field_interval_s=0.1"], 0.3, 0.6),
 ])
 def test_resumed_run_equals_the_run_never_stopped_bitwise_on_one_thread(case, overrides, t_mid, t_end, tmp_path):
     threads = numba.get_num_threads()
@@ -160,7 +163,7 @@ def test_a_run_folder_holds_no_pickle_and_its_checkpoint_is_versioned_hdf5(tmp_p
     run_case(load_case(DAM, ["discretisation.dx_m=0.1", "time.end_time_s=0.02"]), tmp_path / "r")
     assert not list((tmp_path / "r").glob("*.pkl"))
     with h5py.File(tmp_path / "r" / "checkpoint.h5", "r") as h5:
-        assert h5.attrs["format"] == "wcsph-spim checkpoint" and h5.attrs["version"] == 2
+        assert h5.attrs["format"] == "wcsph-spim checkpoint" and h5.attrs["version"] == 3
         assert set(h5["particles"]) == {"x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident", "group", "dummy_ax", "dummy_ay"}
         assert "_neighbour_pack" not in h5["fluid"]          # scratch is not state
 

@@ -139,10 +139,20 @@ class Refinement(Strict):
         return self
 
 
+class SplitMerge(Strict):
+    """Particle splitting and merging (docs/NUMERICS-notes.md item 30): water keeps the spacing of the
+    refinement map where it goes, for runs whose water crosses the bands (a dam break)."""
+
+    interval_steps: int = Field(10, description="time steps between split-and-merge passes [-]", ge=1, le=10000)
+
+
 class Discretisation(Strict):
     dx_m: float = Field(description="particle spacing dx [m]", gt=0.0, le=1.0)
     refinement: list[Refinement] = Field(
         default_factory=list, description="boxes of finer water (a graded start lattice); none: uniform dx")
+    split_merge: Optional[SplitMerge] = Field(
+        None, description="split water entering finer water and merge water leaving it; null (the default): "
+        "particles keep their start spacing (enough for a short impact inside a box)")
     smoothing_length_ratio: float = Field(
         1.3, description="smoothing length h / dx [-] (kernel support 2h)", ge=1.0, le=2.0)
     wall_layers: Optional[int] = Field(
@@ -291,6 +301,8 @@ class Case(Strict):
                     and tank_box.y_min_m + margin <= r.y_min_m):
                 raise ValueError(f"discretisation.refinement.{i}: the box must lie inside the tank at least "
                                  f"{margin:.4g} m (two coarse kernel supports) from its walls")
+        if d.split_merge is not None and not d.refinement:
+            raise ValueError("discretisation.split_merge needs discretisation.refinement (a map of finer water)")
         if d.refinement and self.fluid.shifting is not None:
             raise ValueError("fluid.shifting is not available with discretisation.refinement (it assumes one spacing)")
         names = [p.name for p in self.probes]

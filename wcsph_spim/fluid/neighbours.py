@@ -214,6 +214,14 @@ class CellGrid:
             grid.block_hmax = np.zeros(nb)
         return grid
 
+    def resize(self, n_particles: int) -> None:
+        """Per-particle arrays for another particle count (splitting and merging); the next build
+        rewrites every cell."""
+        self.cell_of = np.empty(n_particles, np.int64)
+        self.sorted_index = np.empty(n_particles, np.int64)
+        self.reach_of = np.full(n_particles, self.reach, np.int64)
+        self.live_cells[:] = (0, self.ncx * self.ncy, -1)
+
     @property
     def x_max(self) -> float:
         return self.x0 + self.ncx * self.cell_size

@@ -24,26 +24,52 @@ CELL_REACH = 2
 
 class FluidSolver:
     def __init__(self, params: FluidParameters, state: ParticleState, n_groups: int,
-                 domain: tuple[float, float, float, float], solid_boxes: np.ndarray):
+                 domain: tuple[float, float, float, float], solid_boxes: np.ndarray,
+                 h_range_m: tuple[float, float] | None = None):
+        """`h_range_m`: the finest and coarsest h the run will hold (splitting and merging make
+        levels the start may lack); default the start's own."""
         self.params = params
         self.state = state
+        self.n_groups = n_groups
         self.rates = FluidRates.allocate(state.n_fluid, n_groups)
         # cells of the finest h; a particle visits its support (docs/NUMERICS-notes.md item 28)
-        self.h_min, h_max = float(state.h.min()), float(state.h.max())
+        h_range = h_range_m or (float(state.h.min()), float(state.h.max()))
+        self.h_min, h_max = float(min(h_range[0], state.h.min())), float(max(h_range[1], state.h.max()))
         self.h_uniform = self.h_min if h_max == self.h_min else 0.0     # 0: a pair takes the coarser of its two h
-        self.grid = CellGrid.for_particles(*domain, state.h, cells_per_support=CELL_REACH)
+        self.grid = CellGrid.for_particles(*domain, np.array([self.h_min, h_max]), cells_per_support=CELL_REACH)
+        self.grid.resize(state.n)
         self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
-        nf = state.n_fluid
-        self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
-        self._saved_is_present = False     # the level-n arrays hold the present state (a final update wrote both)
         self.evaluations = 0
         self._kernel_sum_ready = False
-        self._neighbour_pack = np.empty((state.n, 9))   # fluid_rates scratch: no allocation per call
-        self._pair_sums = np.empty((state.n, 4))
-        self._extremes = None       # of the present state and rates; cleared by whatever changes them
         self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
         self._forces_scratch = np.zeros((64, max(n_groups, 1), 2))                  # per-chunk sums
-        self._shift = np.zeros((nf, 5)) if params.shift_cfl > 0.0 else None
+        self._allocate_scratch()
+
+    def _allocate_scratch(self) -> None:
+        s, nf = self.state, self.state.n_fluid
+        self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
+        self._saved_is_present = False     # the level-n arrays hold the present state (a final update wrote both)
+        self._neighbour_pack = np.empty((s.n, 9))   # fluid_rates scratch: no allocation per call
+        self._pair_sums = np.empty((s.n, 4))
+        self._extremes = None       # of the present state and rates; cleared by whatever changes them
+        self._shift = np.zeros((nf, 5)) if self.params.shift_cfl > 0.0 else None
+
+    def replace_fluid(self, fluid: dict[str, np.ndarray], kernel_sum: np.ndarray) -> int:
+        """Put new fluid particles (`ParticleState`'s fluid fields, one length) in place of the
+        present ones, keeping the dummies; the rates are those of no evaluation yet (the kernel
+        sums given, for the free-surface flags of the next). Returns the change in the fluid count:
+        every dummy index moves by it."""
+        s, nf = self.state, self.state.n_fluid
+        new_nf = fluid["x"].size
+        for name in ParticleState.FLUID_FIELDS:
+            setattr(s, name, np.concatenate([fluid[name].astype(getattr(s, name).dtype), getattr(s, name)[nf:]]))
+        s.group = np.concatenate([np.full(new_nf, -1, s.group.dtype), s.group[nf:]])
+        s.n_fluid = new_nf
+        self.rates = FluidRates.allocate(new_nf, self.n_groups)
+        self.rates.kernel_sum[:] = kernel_sum
+        self.grid.resize(s.n)
+        self._allocate_scratch()
+        return new_nf - nf
 
     # -- one rate evaluation: three gather passes ------------------------------------------
     def _build_cell_list(self) -> None:

@@ -25,7 +25,7 @@ from ..case.loader import CaseError
 
 FILE = "checkpoint.h5"
 FORMAT = "wcsph-spim checkpoint"
-VERSION = 2          # 2: particles carry their smoothing length h and start number (ident)
+VERSION = 3          # 2: particles carry their smoothing length h and start number (ident); 3: split and merge
 
 # the state that matters, per kind of object; everything else is rebuilt from the case or
 # recomputed by the next step (the level-n copy, the neighbour pack, the cell list)
@@ -40,6 +40,7 @@ MOTION_FIELDS = ("now",)                       # a body's kinematics; free fall 
 FREE_FALL_FIELDS = ("now", "_n")
 SOLID_FIELDS = ("u", "v", "f_int", "t", "_started", "substeps_last", "external_work", "support_work",
                 "strain_energy")
+ADAPTIVITY_FIELDS = ("next_ident", "splits", "merges", "max_mass_change", "max_momentum_change", "last_delta")
 ELASTIC_FIELDS = ("impulse_from_fluid", "impulse_received", "fluid_load")
 CSV_FIELDS = ("rows",)
 RECORDER_FIELDS = ("_next",)
@@ -56,6 +57,8 @@ def checkpointed(loop) -> list[tuple[str, object, tuple[str, ...]]]:
     if loop.solver is not None:
         s = loop.solver
         out += [("fluid", s, FLUID_FIELDS), ("particles", s.state, PARTICLE_FIELDS), ("rates", s.rates, RATE_FIELDS)]
+    if loop.adaptivity is not None:
+        out.append(("adaptivity", loop.adaptivity, ADAPTIVITY_FIELDS))
     for i, body in enumerate(loop.bodies):
         fields = FREE_FALL_FIELDS if hasattr(body.motion, "_n") else MOTION_FIELDS
         out.append((f"body{i}_motion", body.motion, fields))
@@ -145,6 +148,12 @@ def restore_loop(loop, payload: dict, path: Path) -> None:
     """Put the checkpoint's state into a loop built from the same case (arrays copied in place, so
     views other objects hold stay views)."""
     state = payload["state"]
+    if loop.adaptivity is not None and "particles" in state:      # splitting and merging changed the count
+        saved_fluid = int(np.count_nonzero(state["particles"]["group"] == -1))
+        s = loop.solver.state
+        if saved_fluid != s.n_fluid:
+            placeholder = {name: np.zeros(saved_fluid, getattr(s, name).dtype) for name in s.FLUID_FIELDS}
+            loop.resize_fluid(loop.solver.replace_fluid(placeholder, np.zeros(saved_fluid)))
     entries = checkpointed(loop)
     extra = sorted(set(state) - {name for name, _, _ in entries})
     if extra:

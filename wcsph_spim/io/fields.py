@@ -33,7 +33,8 @@ class ParticleFieldWriter:
         self.h5_path = directory / f"{stem}.h5"
         self.xdmf_path = directory / f"{stem}.xdmf"
         self.times: list[float] = []
-        self.n = 0
+        self.n = 0                       # the first frame's particle count (its connectivity is shared)
+        self.counts: list[int] = []      # each frame's (splitting and merging change it)
         if resume:
             return
         with h5py.File(self.h5_path, "w") as h5:
@@ -51,6 +52,8 @@ class ParticleFieldWriter:
                 h5.create_dataset("connectivity", data=np.arange(n, dtype=np.int64).reshape(n, 1))
             g = h5.create_group(f"frame_{k:06d}")
             g.attrs["time_s"] = t_s
+            if n != self.n:                 # another count than the first frame's: its own connectivity
+                g.create_dataset("connectivity", data=np.arange(n, dtype=np.int64).reshape(n, 1))
             g.create_dataset("position_m", data=np.column_stack([state.x, state.y, np.zeros(n)]))
             g.create_dataset("velocity_m_per_s", data=np.column_stack([state.vx, state.vy, np.zeros(n)]))
             g.create_dataset("pressure_Pa", data=state.p)
@@ -59,22 +62,25 @@ class ParticleFieldWriter:
             g.create_dataset("particle_id", data=state.ident)
             g.create_dataset("smoothing_length_m", data=state.h)
         self.times.append(t_s)
+        self.counts.append(n)
         self._write_index()
 
     def reopen(self) -> None:
         drop_frames_after(self.h5_path, len(self.times))
+        with h5py.File(self.h5_path, "r") as h5:
+            self.counts = [int(h5[f"frame_{k:06d}/pressure_Pa"].shape[0]) for k in range(len(self.times))]
         self._write_index()
 
     def _write_index(self) -> None:
         h5name = self.h5_path.name
-        n = self.n
         grids = []
-        for k, t in enumerate(self.times):
+        for k, (t, n) in enumerate(zip(self.times, self.counts)):
             frame = f"{h5name}:/frame_{k:06d}"
+            connectivity = f"{h5name}:/connectivity" if n == self.n else f"{frame}/connectivity"
             grids.append(f"""      <Grid Name="frame_{k:06d}" GridType="Uniform">
         <Time Value="{t:.12g}"/>
         <Topology TopologyType="Polyvertex" NumberOfElements="{n}" NodesPerElement="1">
-          <DataItem DataType="Int" Precision="8" Dimensions="{n} 1" Format="HDF">{h5name}:/connectivity</DataItem>
+          <DataItem DataType="Int" Precision="8" Dimensions="{n} 1" Format="HDF">{connectivity}</DataItem>
         </Topology>
         <Geometry GeometryType="XYZ">
           <DataItem DataType="Float" Precision="8" Dimensions="{n} 3" Format="HDF">{frame}/position_m</DataItem>

@@ -1,0 +1,99 @@
+"""Splitting and merging: the water keeps the spacing of the resolution map where it goes
+(docs/NUMERICS-notes.md item 30; the operations themselves in `fluid/split_merge.py`).
+
+Every `interval_steps` steps the time loop asks `SplitMerge.adapt`:
+- a particle of spacing s where the map asks for s/2 or finer splits into four (one level a pass:
+  water reaching a box two levels down splits twice, band after band);
+- particles of spacing s whose whole merged support (2 h of spacing 2 s) lies where the map asks for
+  2 s or coarser merge in fours. The margin keeps a merged particle from splitting again at once.
+Each pass counts its splits and merges and measures what it changed of the fluid's mass and
+momentum (exact sums of what it removed and what it added); the run summary reports both.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fluid import split_merge
+from .resolution import Resolution
+from .state import ParticleState
+
+MERGE_REACH = 1.6          # a group's members lie within 1.6 s of its first (a 2 x 2 block: s, s, 1.41 s)
+
+
+@dataclass
+class SplitMerge:
+    resolution: Resolution
+    interval_steps: int
+    next_ident: int                  # the number the next new particle gets
+    splits: int = 0
+    merges: int = 0
+    max_mass_change: float = 0.0     # largest |change of the fluid's mass| / its mass in one pass [-]
+    max_momentum_change: float = 0.0  # largest |change of momentum| / sum m |v| in one pass [-]
+    last_delta: int = 0              # change of the fluid count in the last pass that changed the water
+
+    def wanted(self, x: np.ndarray, y: np.ndarray, spacing: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(split, merge candidate) masks of particles at (x, y) of the given spacings."""
+        here = self.resolution.spacing_at(x, y)
+        to_split = here <= 0.5 * spacing * (1.0 + 1e-9)
+        margin = 2.0 * self.resolution.h_ratio * 2.0 * spacing
+        coarsest_near = here
+        for ox, oy in ((-1, -1), (-1, 1), (1, -1), (1, 1), (-1, 0), (1, 0), (0, -1), (0, 1)):
+            coarsest_near = np.minimum(coarsest_near, self.resolution.spacing_at(x + ox * margin, y + oy * margin))
+        to_merge = (coarsest_near >= 2.0 * spacing * (1.0 - 1e-9)) & (spacing < self.resolution.dx_m * (1 - 1e-9))
+        return to_split, to_merge
+
+    def adapt(self, solver) -> bool:
+        """One pass over the solver's fluid; whether it split or merged any (`last_delta`: the change
+        in the fluid count, by which every dummy index moves)."""
+        s, nf = solver.state, solver.state.n_fluid
+        fields = {name: getattr(s, name)[:nf] for name in ParticleState.FLUID_FIELDS}
+        fields["kernel_sum"] = solver.rates.kernel_sum
+        spacing = s.h[:nf] / self.resolution.h_ratio
+        to_split, to_merge = self.wanted(s.x[:nf], s.y[:nf], spacing)
+        groups = []
+        for level in np.unique(spacing[to_merge]):
+            cand = np.flatnonzero(to_merge & (spacing == level))
+            g = split_merge.merge_groups(s.x[cand], s.y[cand], MERGE_REACH * level)
+            groups.append(cand[g])
+        groups = np.concatenate(groups) if groups else np.zeros((0, 4), np.int64)
+        if not to_split.any() and groups.size == 0:
+            return False
+        parents = np.flatnonzero(to_split)
+        removed = np.concatenate([parents, groups.ravel()])
+        keep = np.ones(nf, bool)
+        keep[removed] = False
+        daughters = split_merge.split({k: v[parents] for k, v in fields.items()}, spacing[parents])
+        merged = split_merge.merge(fields, groups)
+        # new numbers for all but the first daughter of each parent (it keeps its parent's)
+        fresh = np.ones(daughters["ident"].size, bool)
+        fresh[::4] = False
+        daughters["ident"][fresh] = self.next_ident + np.arange(int(fresh.sum()))
+        self.next_ident += int(fresh.sum())
+        new = {k: np.concatenate([fields[k][keep], daughters[k], merged[k]]) for k in fields}
+        self._measure(fields, removed, (daughters, merged))
+        self.splits += parents.size
+        self.merges += groups.shape[0]
+        kernel_sum = new.pop("kernel_sum")
+        self.last_delta = solver.replace_fluid(new, kernel_sum)
+        return True
+
+    def _measure(self, fields: dict, removed: np.ndarray, added: tuple) -> None:
+        """What the pass changed of mass and momentum: exact sums (math.fsum) of the removed and the
+        added particles, relative to the fluid's mass and to sum m |v|."""
+        m = fields["mass"]
+        total_mass = math.fsum(m)
+        scale = math.fsum(m * np.hypot(fields["vx"], fields["vy"])) or 1.0
+        d_mass = math.fsum(np.concatenate([a["mass"] for a in added])) - math.fsum(m[removed])
+        d_p = [math.fsum(np.concatenate([a["mass"] * a[v] for a in added])) - math.fsum(m[removed] * fields[v][removed])
+               for v in ("vx", "vy")]
+        self.max_mass_change = max(self.max_mass_change, abs(d_mass) / total_mass)
+        self.max_momentum_change = max(self.max_momentum_change, math.hypot(*d_p) / scale)
+
+    def summary(self) -> dict:
+        return {"splits": self.splits, "merges": self.merges,
+                "max_mass_change_per_pass": self.max_mass_change,
+                "max_momentum_change_per_pass": self.max_momentum_change}
