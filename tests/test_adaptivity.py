@@ -120,3 +120,36 @@ def test_dam_break_through_a_refined_box_keeps_its_mass_and_the_maps_spacing(tmp
 def test_split_merge_without_a_refinement_map_is_refused():
     with pytest.raises(CaseError, match="discretisation.split_merge needs discretisation.refinement"):
         load_case(CASES / "dam_break.yaml", ["discretisation.split_merge={}"])
+
+
+def test_a_box_that_follows_the_wedge_refines_the_water_where_the_wedge_goes(tmp_path):
+    box = "{dx_m: 0.02, x_min_m: -0.4, x_max_m: 0.4, y_min_m: -0.2, y_max_m: 0.2, follows: wedge}"
+    loaded = load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.04", f"discretisation.refinement=[{box}]",
+                                                  "discretisation.split_merge={interval_steps: 5}",
+                                                  "output.field_interval_s=0.03", "references=[]"])
+    result = run_case(loaded, tmp_path / "r")
+    s = result.summary
+    assert s["status"] == "completed", s["message"]
+    with h5py.File(tmp_path / "r" / "fields.h5") as h5:
+        frames = sorted(k for k in h5 if k.startswith("frame_"))
+        first, last = h5[frames[0]], h5[frames[-1]]
+        # the wedge's dummies are the last ones (after the tank's)
+        drop = [float(np.mean(f["position_m"][()][f["kind"][()] == 1, 1][-200:])) for f in (first, last)]
+        fluid = last["kind"][()] == 0
+        x, y = last["position_m"][()][fluid, :2].T
+        spacing = last["smoothing_length_m"][()][fluid] / 1.3
+    moved = drop[1] - drop[0]
+    assert moved < -0.1                                   # the wedge went 0.1 m and more into the water
+    # the water the box reached is fine, down to its moved bottom; well below the start box it was
+    # coarse at the start and was split on the way
+    reached = (np.abs(x) < 0.3) & (y > -0.2 + moved + 0.05) & (y < -0.2 - 0.02)
+    assert reached.sum() > 20 and np.allclose(spacing[reached], 0.02)
+    assert s["split_merge"]["splits"] > 50
+    assert s["split_merge"]["max_momentum_change_per_pass"] < 1e-15
+
+
+def test_a_box_that_follows_nothing_known_is_refused():
+    box = "{dx_m: 0.02, x_min_m: -0.4, x_max_m: 0.4, y_min_m: -0.2, y_max_m: 0.2, follows: hull}"
+    with pytest.raises(CaseError, match=r"refinement.0.follows = 'hull': must name a body or solid \(here \['wedge'\]\)"):
+        load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.04", f"discretisation.refinement=[{box}]",
+                                             "discretisation.split_merge={}"])

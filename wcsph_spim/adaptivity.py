@@ -34,15 +34,41 @@ class SplitMerge:
     max_mass_change: float = 0.0     # largest |change of the fluid's mass| / its mass in one pass [-]
     max_momentum_change: float = 0.0  # largest |change of momentum| / sum m |v| in one pass [-]
     last_delta: int = 0              # change of the fluid count in the last pass that changed the water
+    followed_groups: tuple = ()      # per box: the dummy group it moves with, -1 if it stays
+    start_centres: tuple = ()        # per box: that group's centre of dummies at the start [m]
 
-    def wanted(self, x: np.ndarray, y: np.ndarray, spacing: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(split, merge candidate) masks of particles at (x, y) of the given spacings."""
-        here = self.resolution.spacing_at(x, y)
+    @classmethod
+    def for_scene(cls, resolution: Resolution, interval_steps: int, initial: ParticleState,
+                  group_names: list[str]) -> "SplitMerge":
+        """Boxes that follow a body or solid move with the centre of its dummy particles."""
+        groups = tuple(-1 if b.follows is None else group_names.index(b.follows) for b in resolution.boxes)
+        centres = tuple((0.0, 0.0) if g < 0 else group_centre(initial, g) for g in groups)
+        return cls(resolution=resolution, interval_steps=interval_steps, next_ident=int(initial.ident.max()) + 1,
+                   followed_groups=groups, start_centres=centres)
+
+    def shifts(self, state: ParticleState) -> list | None:
+        """How far each box has moved [m]: its group's centre now less at the start (None: all stay)."""
+        if not any(g >= 0 for g in self.followed_groups):
+            return None
+        out = []
+        for g, (x0, y0) in zip(self.followed_groups, self.start_centres):
+            if g < 0:
+                out.append((0.0, 0.0))
+            else:
+                x, y = group_centre(state, g)
+                out.append((x - x0, y - y0))
+        return out
+
+    def wanted(self, x: np.ndarray, y: np.ndarray, spacing: np.ndarray, shifts=None) -> tuple[np.ndarray, np.ndarray]:
+        """(split, merge candidate) masks of particles at (x, y) of the given spacings, the boxes moved
+        by `shifts`."""
+        here = self.resolution.spacing_at(x, y, shifts)
         to_split = here <= 0.5 * spacing * (1.0 + 1e-9)
         margin = 2.0 * self.resolution.h_ratio * 2.0 * spacing
         coarsest_near = here
         for ox, oy in ((-1, -1), (-1, 1), (1, -1), (1, 1), (-1, 0), (1, 0), (0, -1), (0, 1)):
-            coarsest_near = np.minimum(coarsest_near, self.resolution.spacing_at(x + ox * margin, y + oy * margin))
+            coarsest_near = np.minimum(coarsest_near, self.resolution.spacing_at(x + ox * margin, y + oy * margin,
+                                                                                 shifts))
         to_merge = (coarsest_near >= 2.0 * spacing * (1.0 - 1e-9)) & (spacing < self.resolution.dx_m * (1 - 1e-9))
         return to_split, to_merge
 
@@ -53,7 +79,7 @@ class SplitMerge:
         fields = {name: getattr(s, name)[:nf] for name in ParticleState.FLUID_FIELDS}
         fields["kernel_sum"] = solver.rates.kernel_sum
         spacing = s.h[:nf] / self.resolution.h_ratio
-        to_split, to_merge = self.wanted(s.x[:nf], s.y[:nf], spacing)
+        to_split, to_merge = self.wanted(s.x[:nf], s.y[:nf], spacing, self.shifts(s))
         groups = []
         for level in np.unique(spacing[to_merge]):
             cand = np.flatnonzero(to_merge & (spacing == level))
@@ -97,3 +123,9 @@ class SplitMerge:
         return {"splits": self.splits, "merges": self.merges,
                 "max_mass_change_per_pass": self.max_mass_change,
                 "max_momentum_change_per_pass": self.max_momentum_change}
+
+
+def group_centre(state: ParticleState, group: int) -> tuple[float, float]:
+    """Centre of a dummy group's particles [m]."""
+    pick = np.flatnonzero(state.group[state.n_fluid:] == group) + state.n_fluid
+    return float(state.x[pick].mean()), float(state.y[pick].mean())

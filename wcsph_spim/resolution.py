@@ -25,9 +25,12 @@ class RefinedBox:
     y_max_m: float
     levels: int                    # L: the box's spacing is dx / 2^L
     band_widths_m: tuple           # width of the band of each coarser level 1 .. L-1 [m]
+    follows: str | None = None     # the body or solid the box moves with (edges: where it starts)
 
-    def level_at(self, x: np.ndarray, y: np.ndarray, coarse: int) -> np.ndarray:
-        """Spacing level (0 finest) of points, by their Chebyshev distance from the box; `coarse` beyond."""
+    def level_at(self, x: np.ndarray, y: np.ndarray, coarse: int, shift=(0.0, 0.0)) -> np.ndarray:
+        """Spacing level (0 finest) of points, by their Chebyshev distance from the box moved by
+        `shift` [m]; `coarse` beyond."""
+        x, y = x - shift[0], y - shift[1]
         d = np.maximum.reduce([self.x_min_m - x, x - self.x_max_m, self.y_min_m - y, y - self.y_max_m,
                                np.zeros_like(x)])
         # from the box outward: this box's finest level L' = coarse - levels, then one coarser per band
@@ -73,16 +76,18 @@ class Resolution:
             for k in range(1, levels):
                 spacing = r.dx_m * 2 ** k
                 widths.append(np.ceil(r.band_supports * 2.0 * h_ratio * spacing / dx_m - 1e-9) * dx_m)
-            boxes.append(RefinedBox(r.x_min_m, r.x_max_m, r.y_min_m, r.y_max_m, levels, tuple(widths)))
+            boxes.append(RefinedBox(r.x_min_m, r.x_max_m, r.y_min_m, r.y_max_m, levels, tuple(widths),
+                                    getattr(r, "follows", None)))
         return cls(dx_m=dx_m, h_ratio=h_ratio, boxes=tuple(boxes))
 
-    def spacing_at(self, x, y) -> np.ndarray:
-        """The water's spacing [m] at points (that of the level whose region holds them)."""
+    def spacing_at(self, x, y, shifts=None) -> np.ndarray:
+        """The water's spacing [m] at points (that of the level whose region holds them); `shifts`:
+        how far each box has moved [m] (boxes that follow a body), default none."""
         x, y = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
         coarse = self.levels
         level = np.full(x.shape, coarse, np.int64)
-        for box in self.boxes:
-            level = np.minimum(level, box.level_at(x, y, coarse))
+        for k, box in enumerate(self.boxes):
+            level = np.minimum(level, box.level_at(x, y, coarse, (0.0, 0.0) if shifts is None else shifts[k]))
         return self.dx_min_m * 2.0 ** level
 
     def h_at(self, x, y) -> np.ndarray:

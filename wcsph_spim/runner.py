@@ -242,8 +242,7 @@ def _split_merge(case, scene) -> SplitMerge | None:
     sm = case.discretisation.split_merge
     if sm is None or scene.initial is None:
         return None
-    return SplitMerge(resolution=scene.resolution, interval_steps=sm.interval_steps,
-                      next_ident=int(scene.initial.ident.max()) + 1)
+    return SplitMerge.for_scene(scene.resolution, sm.interval_steps, scene.initial, scene.group_names)
 
 
 def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Path, progress) -> TimeLoop:

@@ -131,6 +131,8 @@ class Refinement(Strict):
     band_supports: int = Field(4, description="width of each intermediate level's band, in its kernel supports 2h "
                                "[-]; at least 3, so that a coarser level's kernel never reaches a level two "
                                "halvings finer (a pair takes the coarser h)", ge=3, le=10)
+    follows: Optional[str] = Field(None, description="name of a body or solid the box moves with (its edges are "
+                                   "where the box starts; needs split_merge); null: the box stays")
 
     @model_validator(mode="after")
     def _ordered(self) -> "Refinement":
@@ -301,6 +303,10 @@ class Case(Strict):
                     and tank_box.y_min_m + margin <= r.y_min_m):
                 raise ValueError(f"discretisation.refinement.{i}: the box must lie inside the tank at least "
                                  f"{margin:.4g} m (two coarse kernel supports) from its walls")
+            movers = [b.name for b in self.bodies] + [s.name for s in self.solids]
+            if r.follows is not None and (r.follows not in movers or d.split_merge is None):
+                raise ValueError(f"discretisation.refinement.{i}.follows = '{r.follows}': must name a body or solid "
+                                 f"(here {movers}) and needs discretisation.split_merge")
         if d.split_merge is not None and not d.refinement:
             raise ValueError("discretisation.split_merge needs discretisation.refinement (a map of finer water)")
         if d.refinement and self.fluid.shifting is not None:
