@@ -127,6 +127,10 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
         graded = f" ({', '.join(f'{n} at dx {dx} m' for dx, n in levels.items())})" if len(levels) > 1 else ""
         parts.append(f"{s['particles']['fluid']} fluid{graded} + {s['particles']['dummy']} dummy particles, "
                      f"max |rho-rho0|/rho0 = {s['max_density_deviation']:.3g}")
+    if "split_merge" in s:
+        sm = s["split_merge"]
+        parts.append(f"{sm['splits']} splits, {sm['merges']} merges (largest relative change of mass "
+                     f"{sm['max_mass_change_per_pass']:.1g}, of momentum {sm['max_momentum_change_per_pass']:.1g})")
     for solid in s.get("solids", []):
         parts.append(f"solid {solid['name']}: {solid['nodes']} nodes, <= {solid['max_substeps_per_step']} substeps")
     err.print(escape(f"{s['status']}: " + "; ".join(parts) + f"; output in {target}"), highlight=False)

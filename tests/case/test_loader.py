@@ -56,6 +56,15 @@ def test_low_sound_speed_warns(cases_dir):
     assert any("10 x the expected largest speed" in w for w in loaded.warnings)
 
 
+def test_a_water_block_that_is_not_whole_cells_warns_where_its_surface_is(cases_dir):
+    # with refinement the graded lattice fills whole coarse cells: at dx 0.0095 the 0.5 m deep water
+    # of case 2 fills 53 cells, its surface 3.5 mm above the block's top (1.1 mm at 0.002375)
+    coarse = load_case(cases_dir / "stenius_panel.yaml", ["discretisation.dx_m=0.0095"])
+    assert any("fluid.blocks.0: its height 0.5 m is 52.6316 x dx = 0.0095 m; the water fills 53 cells, 0.5035 m "
+               "(+3.5 mm" in w for w in coarse.warnings)
+    assert not any("fluid.blocks" in w for w in load_case(cases_dir / "dam_break.yaml").warnings)
+
+
 def test_solid_nodes_coarser_than_the_fluid_lattice_warn(cases_dir):
     # case 3 fixes its nodes at 5 mm: a finer fluid would see a wall coarser than itself
     fine = load_case(cases_dir / "scolan_wedge.yaml", ["discretisation.dx_m=0.0025"])

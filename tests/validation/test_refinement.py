@@ -66,6 +66,23 @@ def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
     assert ratio == pytest.approx(1.0, abs=0.02)
 
 
+def test_slam_in_a_box_that_follows_the_wedge_with_split_merge_reproduces_the_uniform_run(scolan_pair, tmp_path_factory):
+    """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 30): B's history
+    within 2 % of the uniform 0.01 run's, mass and momentum kept to round-off by every pass."""
+    box = "[{dx_m: 0.01, x_min_m: -0.7, x_max_m: 0.7, y_min_m: -0.12, y_max_m: 0.3, follows: wedge}]"
+    s_fol, h_fol = run(tmp_path_factory, "scolan_wedge.yaml", ["discretisation.dx_m=0.02", f"discretisation.refinement={box}",
+                                                               "discretisation.split_merge={interval_steps: 10}"])
+    _, (s_uni, h_uni) = scolan_pair
+    t = h_uni["time_s"]
+    b = np.interp(t, h_fol["time_s"], h_fol["B_deflection_m"])
+    diff = np.sqrt(np.mean((b - h_uni["B_deflection_m"]) ** 2) / np.mean(h_uni["B_deflection_m"] ** 2))
+    sm = s_fol["split_merge"]
+    print(f"B history following box vs uniform: {diff:.4f}; splits {sm['splits']}, merges {sm['merges']}; "
+          f"particles {s_fol['particles']['fluid']} / {s_uni['particles']['fluid']}")
+    assert diff < 0.02
+    assert sm["splits"] > 0 and sm["max_mass_change_per_pass"] < 1e-15 and sm["max_momentum_change_per_pass"] < 1e-15
+
+
 @pytest.fixture(scope="module")
 def tanks(tmp_path_factory):
     refined = run(tmp_path_factory, "hydrostatic_tank.yaml",

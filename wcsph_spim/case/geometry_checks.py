@@ -76,3 +76,22 @@ def output_problem(case) -> str | None:
         return (f"output.field_interval_s = {fi:g} s gives {end / fi:.3g} field frames; allowed at most 1e5 "
                 f"(use >= {end / 1e5:.3g} s)")
     return None
+
+
+def lattice_fit_warnings(case) -> list[str]:
+    """Water blocks that are not a whole number of lattice cells (dx; with refinement boxes the
+    coarse cells, which the graded lattice fills whole): the water then fills round(L / dx) cells,
+    so its surface is not the block's top, and bodies and solids placed by `start_gap_m` against
+    the block's top start that much in (or out of) the water."""
+    dx = case.discretisation.dx_m
+    out = []
+    for i, b in enumerate(case.fluid.blocks):
+        for name, lo, hi in (("height", b.y_min_m, b.y_max_m), ("width", b.x_min_m, b.x_max_m)):
+            cells = (hi - lo) / dx
+            if abs(cells - round(cells)) > 1e-6:
+                filled = round(cells) * dx
+                out.append(f"fluid.blocks.{i}: its {name} {hi - lo:g} m is {cells:.6g} x dx = {dx:g} m; the water fills "
+                           f"{round(cells)} cells, {filled:.6g} m ({1e3 * (filled - (hi - lo)):+.3g} mm"
+                           + (", its surface off the block's top, from which start_gap_m is measured)" if name == "height"
+                              else ")"))
+    return out

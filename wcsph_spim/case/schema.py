@@ -384,6 +384,7 @@ def case_warnings(case: Case) -> list[str]:
         if case.time.fixed_dt_s > stable:
             out.append(f"time.fixed_dt_s = {case.time.fixed_dt_s:g} s exceeds the acoustic limit "
                        f"h/(c0 + v) = {stable:.3g} s (CFL 1)")
+    out += checks.lattice_fit_warnings(case)
     dx = case.discretisation.dx_m
     for i, solid in enumerate(case.solids):
         s = solid.mesh.node_spacing_m
