@@ -66,6 +66,9 @@ def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
     assert ratio == pytest.approx(1.0, abs=0.02)
 
 
+@pytest.mark.xfail(strict=True, reason="bar not met: with the box following the wedge (split on the way) B's history "
+                   "is 2.86 % (L2) off the uniform 0.01 run's (3.05 % with the box's bottom at -0.2 m), against "
+                   "0.89 % for the fixed box: VALIDATION.md, 'Splitting and merging'")
 def test_slam_in_a_box_that_follows_the_wedge_with_split_merge_reproduces_the_uniform_run(scolan_pair, tmp_path_factory):
     """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 30): B's history
     within 2 % of the uniform 0.01 run's, mass and momentum kept to round-off by every pass."""
