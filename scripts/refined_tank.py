@@ -12,6 +12,7 @@ density and pressure then set at the new positions.
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import h5py
@@ -78,6 +79,7 @@ def main() -> None:
     ap.add_argument("--coarse-dx", type=float, default=0.02)
     ap.add_argument("--relax-sweeps", type=int, default=0)
     ap.add_argument("--set", action="append", default=[], help="further case overrides")
+    ap.add_argument("--analyse-only", action="store_true", help="read the run already in OUT")
     args = ap.parse_args()
     probes = ", ".join(f"{{kind: pressure, name: {n}, x_m: {x}, y_m: {y}}}" for n, x, y in PROBES)
     overrides = [f"discretisation.dx_m={args.coarse_dx}", "output.field_interval_s=0.5",
@@ -89,14 +91,16 @@ def main() -> None:
     surface = loaded.case.fluid.blocks[0].y_max_m
     if args.relax_sweeps and loaded.case.discretisation.refinement:
         runner._build = relaxed_build(args.relax_sweeps, surface, args.coarse_dx)
-    result = runner.run_case(loaded, args.out, overwrite=True)
+    if args.analyse_only:                 # the run in OUT, as it is
+        s = json.loads((args.out / "summary.json").read_text())
+    else:
+        s = runner.run_case(loaded, args.out, overwrite=True).summary
     history = read_probe_csv(args.out / "probes.csv")
     settled = history["time_s"] >= 4.0
     f = loaded.case.fluid
     print(" ".join(f"{n} {history[f'{n}_pressure_Pa'][settled].mean() / (f.density_kg_per_m3 * f.gravity_m_per_s2 * (surface - y)):.4f}"
                    for n, _, y in PROBES))
     ke = history["fluid_kinetic_energy_J_per_m"]
-    s = result.summary
     print(f"KE at the end {ke[-1]:.3e} J/m (peak {ke.max():.3e}); {s['fluid_particles_by_spacing_m']}; "
           f"{s['wall_time_s']:.1f} s; penetrations {s['wall_penetrations']}; {s['status']}")
     if not loaded.case.discretisation.refinement:
@@ -107,20 +111,28 @@ def main() -> None:
     edges = np.array([-np.inf, 0.0] + list(np.cumsum(box.band_widths_m)) + [np.inf])
     with h5py.File(args.out / "fields.h5") as h5:
         frames = sorted(k for k in h5 if k.startswith("frame_"))
-        times, positions = [], []
+        times, positions, spacings = [], [], []
         for k in frames:
             g = h5[k]
             fluid = g["kind"][:] == 0
             order = np.argsort(g["particle_id"][:][fluid])
             positions.append(g["position_m"][:][fluid][order][:, :2])
             times.append(float(g.attrs["time_s"]))
-            spacing = g["smoothing_length_m"][:][fluid][order] / d.smoothing_length_ratio
-    level = np.round(np.log2(spacing / spacing.min())).astype(int)
-    lo, hi = edges[level], edges[level + 1]
+            spacings.append(g["smoothing_length_m"][:][fluid][order] / d.smoothing_length_ratio)
+    finest = d.dx_m / 2 ** box.levels
 
-    def past(p):
+    def past(p, spacing=None):
+        """How far each particle lies beyond the region of its own level [m]."""
+        level = np.round(np.log2((spacings[-1] if spacing is None else spacing) / finest)).astype(int)
+        lo, hi = edges[level], edges[level + 1]
         d_ = np.maximum.reduce([box.x_min_m - p[:, 0], p[:, 0] - box.x_max_m, box.y_min_m - p[:, 1], p[:, 1] - box.y_max_m])
         return np.maximum(np.maximum(lo - d_, d_ - hi), 0.0)
+    if d.split_merge is not None:      # particles come and go: at each frame, how far any lies off its level
+        worst = max(float(past(p, sp).max()) for p, sp in zip(positions, spacings))
+        off = [int(np.count_nonzero(past(p, sp) > 0.25 * d.dx_m)) for p, sp in zip(positions, spacings)]
+        print(f"split/merge: furthest any particle lies past its level's region at a frame {worst / d.dx_m:.3f} "
+              f"coarse dx; particles beyond dx/4 per frame {off}")
+        return
     for start in (0, len(times) // 2):
         gone = max(float((past(p) - past(positions[start])).max()) for p in positions[start + 1:])
         print(f"from t = {times[start]:.1f} s: furthest past its level's region {gone / d.dx_m:.3f} coarse dx")

@@ -16,12 +16,15 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from .fluid import split_merge
 from .resolution import Resolution
 from .state import ParticleState
 
 MERGE_REACH = 1.6          # a group's members lie within 1.6 s of its first (a 2 x 2 block: s, s, 1.41 s)
+SPLIT_CLEARANCE = 0.6      # daughters (spacing s/2) at least 0.6 s/2 from the water that stays
+MERGE_CLEARANCE = 1.0      # a merged particle at least s (its members' spacing) from the water that stays
 
 
 @dataclass
@@ -88,7 +91,9 @@ class SplitMerge:
         groups = np.concatenate(groups) if groups else np.zeros((0, 4), np.int64)
         if not to_split.any() and groups.size == 0:
             return False
-        parents = np.flatnonzero(to_split)
+        parents, groups = self._with_room(s.x[:nf], s.y[:nf], spacing, np.flatnonzero(to_split), groups)
+        if parents.size == 0 and groups.size == 0:
+            return False
         removed = np.concatenate([parents, groups.ravel()])
         keep = np.ones(nf, bool)
         keep[removed] = False
@@ -106,6 +111,28 @@ class SplitMerge:
         kernel_sum = new.pop("kernel_sum")
         self.last_delta = solver.replace_fluid(new, kernel_sum)
         return True
+
+    @staticmethod
+    def _with_room(x, y, spacing, parents, groups):
+        """The splits and merges whose new particles keep clear of the water that stays: every
+        daughter at least SPLIT_CLEARANCE of its spacing s/2 from it, a merged particle at least
+        MERGE_CLEARANCE of its members' spacing (a particle dropped in on top of another is pushed
+        off by the pressure, and the still tank churned: VALIDATION.md, 'Splitting and merging')."""
+        stays = np.ones(x.size, bool)
+        stays[parents] = False
+        stays[groups.ravel()] = False
+        if not stays.any():
+            return parents, groups
+        tree = cKDTree(np.column_stack([x[stays], y[stays]]))
+        if parents.size:
+            off = np.tile(split_merge.SPLIT_OFFSETS, (parents.size, 1)) * np.repeat(spacing[parents], 4)[:, None]
+            near, _ = tree.query(np.column_stack([np.repeat(x[parents], 4), np.repeat(y[parents], 4)]) + off)
+            parents = parents[(near.reshape(-1, 4).min(axis=1) >= SPLIT_CLEARANCE * 0.5 * spacing[parents])]
+        if groups.size:
+            cx, cy = x[groups].mean(axis=1), y[groups].mean(axis=1)
+            near, _ = tree.query(np.column_stack([cx, cy]))
+            groups = groups[near >= MERGE_CLEARANCE * spacing[groups[:, 0]]]
+        return parents, groups
 
     def _measure(self, fields: dict, removed: np.ndarray, added: tuple) -> None:
         """What the pass changed of mass and momentum: exact sums (math.fsum) of the removed and the
