@@ -67,7 +67,7 @@ def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
 
 
 @pytest.mark.xfail(strict=True, reason="bar not met: with the box following the wedge (split on the way) B's history "
-                   "is 2.86 % (L2) off the uniform 0.01 run's (3.05 % with the box's bottom at -0.2 m), against "
+                   "is 2.53 % (L2) off the uniform 0.01 run's (2.86 % before splits waited for room), against "
                    "0.89 % for the fixed box: VALIDATION.md, 'Splitting and merging'")
 def test_slam_in_a_box_that_follows_the_wedge_with_split_merge_reproduces_the_uniform_run(scolan_pair, tmp_path_factory):
     """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 30): B's history
