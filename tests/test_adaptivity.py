@@ -153,3 +153,16 @@ def test_a_box_that_follows_nothing_known_is_refused():
     with pytest.raises(CaseError, match=r"refinement.0.follows = 'hull': must name a body or solid \(here \['wedge'\]\)"):
         load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.04", f"discretisation.refinement=[{box}]",
                                              "discretisation.split_merge={}"])
+
+
+def test_a_split_or_merge_waits_while_its_new_particles_would_sit_on_water_that_stays():
+    # a coarse particle in the box with a fine one where a daughter would go, and a four far from
+    # the box with a coarse particle at its centre: neither changes until there is room
+    x = np.array([1.5, 1.5 - 0.01, 0.3 - 0.005, 0.3 + 0.005, 0.3 - 0.005, 0.3 + 0.005, 0.3, 2.6])
+    y = np.array([1.5, 1.5 - 0.01, 2.7 - 0.005, 2.7 - 0.005, 2.7 + 0.005, 2.7 + 0.005, 2.7, 0.3])
+    spacing = np.array([COARSE, FINE, FINE / 2, FINE / 2, FINE / 2, FINE / 2, COARSE, COARSE])
+    solver = solver_with(x, y, spacing)
+    sm = SplitMerge(resolution=resolution(), interval_steps=10, next_ident=100)
+    assert not sm.adapt(solver) and (sm.splits, sm.merges) == (0, 0)
+    solver.state.x[[1, 6]] += 0.3                       # the water moves away: now there is room
+    assert sm.adapt(solver) and (sm.splits, sm.merges) == (1, 1)
