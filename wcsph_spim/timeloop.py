@@ -181,7 +181,7 @@ class TimeLoop:
             self.progress(stats.t_s, self.step)
         return stats
 
-    def resize_fluid(self, delta: int) -> None:
+    def shift_dummy_indices(self, delta: int) -> None:
         """The fluid count changed by `delta` (splitting, merging, a restored checkpoint): every dummy
         index moves with it."""
         for body in list(self.bodies) + list(self.elastic):
@@ -193,7 +193,7 @@ class TimeLoop:
         rates evaluated afresh (the next step's F(phi^n))."""
         if not self.adaptivity.adapt(self.solver):
             return
-        self.resize_fluid(self.adaptivity.last_delta)
+        self.shift_dummy_indices(self.adaptivity.last_delta)
         self.solver.sort_fluid_by_cell()
         self.systems.evaluate()
 

@@ -153,7 +153,7 @@ def restore_loop(loop, payload: dict, path: Path) -> None:
         s = loop.solver.state
         if saved_fluid != s.n_fluid:
             placeholder = {name: np.zeros(saved_fluid, getattr(s, name).dtype) for name in s.FLUID_FIELDS}
-            loop.resize_fluid(loop.solver.replace_fluid(placeholder, np.zeros(saved_fluid)))
+            loop.shift_dummy_indices(loop.solver.replace_fluid(placeholder, np.zeros(saved_fluid)))
     entries = checkpointed(loop)
     extra = sorted(set(state) - {name for name, _, _ in entries})
     if extra:
