@@ -42,7 +42,7 @@ def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run, request):
     if loaded.case.fluid.shifting is not None:
         request.node.add_marker(SHIFTING_COARSE_TANK)
     assert result.completed
-    surface = loaded.case.fluid.blocks[0].y_max_m
+    surface = loaded.case.still_water_level_m
     settled = history["time_s"] >= 4.0
     for probe in loaded.case.probes:
         if probe.kind != "pressure":

@@ -16,6 +16,7 @@ from .bodies.geometry import body_fitted_shell, distance_to_boundary, point_in_p
 from .bodies.motion import ConstantVelocity, FreeFallHeave, VelocityHistory
 from .bodies.rigid import RigidBody
 from .case.body_schema import Body
+from .case.geometry_checks import filled_block
 from .case.schema import Case
 from .solid.body import SolidBody
 from .solid.mesh import MeshError
@@ -128,12 +129,13 @@ def water_particles(case: Case, resolution: Resolution) -> tuple[np.ndarray, ...
     rho0, c0, g = f.density_kg_per_m3, f.sound_speed_m_per_s, f.gravity_m_per_s2
     fx, fy, frho, fp, fs = [], [], [], [], []
     for block in f.blocks:
+        x_min, x_max, y_min, surface = filled_block(block, dx)       # whole cells only
         if resolution.uniform:
-            bx, by = lattice(block.x_min_m, block.x_max_m, block.y_min_m, block.y_max_m, dx)
+            bx, by = lattice(x_min, x_max, y_min, surface, dx)
             bs = np.full(bx.size, dx)
         else:
-            bx, by, bs = resolution.lattice(block.x_min_m, block.x_max_m, block.y_min_m, block.y_max_m)
-        depth = block.y_max_m - by
+            bx, by, bs = resolution.lattice(x_min, x_max, y_min, surface)
+        depth = surface - by
         fx.append(bx)
         fy.append(by)
         fs.append(bs)

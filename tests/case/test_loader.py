@@ -57,11 +57,14 @@ def test_low_sound_speed_warns(cases_dir):
 
 
 def test_a_water_block_that_is_not_whole_cells_warns_where_its_surface_is(cases_dir):
-    # with refinement the graded lattice fills whole coarse cells: at dx 0.0095 the 0.5 m deep water
-    # of case 2 fills 53 cells, its surface 3.5 mm above the block's top (1.1 mm at 0.002375)
+    # the water fills the whole cells only: at dx 0.0095 the 0.5 m deep water of case 2 fills 52
+    # cells, its surface 6 mm below the block's top, and stops 5.5 mm short of the right wall
     coarse = load_case(cases_dir / "stenius_panel.yaml", ["discretisation.dx_m=0.0095"])
-    assert any("fluid.blocks.0: its height 0.5 m is 52.6316 x dx = 0.0095 m; the water fills 53 cells, 0.5035 m "
-               "(+3.5 mm" in w for w in coarse.warnings)
+    assert any("fluid.blocks.0: its height 0.5 m is 52.6316 x dx = 0.0095 m; the water fills 52 whole cells, "
+               "0.494 m (-6 mm: its surface at y = -0.006 m, from which start_gap_m is measured)" in w
+               for w in coarse.warnings)
+    assert any("fluid.blocks.0: its width 2.4 m is 252.632 x dx = 0.0095 m; the water fills 252 whole cells, "
+               "2.394 m (-6 mm: it ends at x = 2.394 m)" in w for w in coarse.warnings)
     assert not any("fluid.blocks" in w for w in load_case(cases_dir / "dam_break.yaml").warnings)
 
 

@@ -78,20 +78,39 @@ def output_problem(case) -> str | None:
     return None
 
 
+def whole_cells(length: float, dx: float) -> int:
+    """Cells of dx that fit whole in a length (to a millionth of a cell)."""
+    return int(math.floor(length / dx + 1e-6))
+
+
+def filled_block(block, dx: float) -> tuple[float, float, float, float]:
+    """(x_min, x_max, y_min, y_max) [m] of the water the lattice puts in a block: the whole cells of
+    dx (with refinement boxes the coarse dx, which the graded lattice fills whole) from its
+    lower-left corner; a cell that does not fit is left empty, so water never overflows its block
+    (nor a tank wall the block meets)."""
+    return (block.x_min_m, block.x_min_m + whole_cells(block.x_max_m - block.x_min_m, dx) * dx,
+            block.y_min_m, block.y_min_m + whole_cells(block.y_max_m - block.y_min_m, dx) * dx)
+
+
+def filled_top_m(block, dx: float) -> float:
+    """The surface of the water the lattice puts in a block (`filled_block`): the free surface bodies
+    and solids are placed against, and the depth of the hydrostatic start."""
+    return filled_block(block, dx)[3]
+
+
 def lattice_fit_warnings(case) -> list[str]:
     """Water blocks that are not a whole number of lattice cells (dx; with refinement boxes the
-    coarse cells, which the graded lattice fills whole): the water then fills round(L / dx) cells,
-    so its surface is not the block's top, and bodies and solids placed by `start_gap_m` against
-    the block's top start that much in (or out of) the water."""
+    coarse cells): the water fills the whole cells only (`filled_block`), so its surface lies below
+    the block's top, and bodies and solids placed by `start_gap_m` are placed against that surface,
+    not the block's top; where the block meets a tank wall, the water starts short of it."""
     dx = case.discretisation.dx_m
     out = []
     for i, b in enumerate(case.fluid.blocks):
-        for name, lo, hi in (("height", b.y_min_m, b.y_max_m), ("width", b.x_min_m, b.x_max_m)):
-            cells = (hi - lo) / dx
-            if abs(cells - round(cells)) > 1e-6:
-                filled = round(cells) * dx
-                out.append(f"fluid.blocks.{i}: its {name} {hi - lo:g} m is {cells:.6g} x dx = {dx:g} m; the water fills "
-                           f"{round(cells)} cells, {filled:.6g} m ({1e3 * (filled - (hi - lo)):+.3g} mm"
-                           + (", its surface off the block's top, from which start_gap_m is measured)" if name == "height"
-                              else ")"))
+        filled = filled_block(b, dx)
+        for name, lo, hi, top in (("height", b.y_min_m, b.y_max_m, filled[3]), ("width", b.x_min_m, b.x_max_m, filled[1])):
+            if hi - top > 1e-6 * dx:
+                out.append(f"fluid.blocks.{i}: its {name} {hi - lo:g} m is {(hi - lo) / dx:.6g} x dx = {dx:g} m; the water "
+                           f"fills {whole_cells(hi - lo, dx)} whole cells, {top - lo:.6g} m ({1e3 * (top - hi):+.3g} mm"
+                           + (f": its surface at y = {top:.6g} m, from which start_gap_m is measured)" if name == "height"
+                              else f": it ends at x = {top:.6g} m)"))
     return out

@@ -365,8 +365,9 @@ class Case(Strict):
 
     @property
     def still_water_level_m(self) -> float:
-        """Top of the water blocks: the free surface bodies are placed against."""
-        return max(b.y_max_m for b in self.fluid.blocks)
+        """The water's surface as the lattice fills the blocks (whole cells: `filled_top_m`), the
+        free surface bodies and solids are placed against."""
+        return max(checks.filled_top_m(b, self.discretisation.dx_m) for b in self.fluid.blocks)
 
 
 def case_warnings(case: Case) -> list[str]:

@@ -12,6 +12,7 @@ import math
 import os
 from dataclasses import dataclass
 
+from .geometry_checks import filled_block, whole_cells
 from .schema import Case
 
 # bytes per particle of a run's arrays: state 7 x 8 + group 4, rates 4 x 8 + flag, the predictor's
@@ -77,10 +78,10 @@ def estimate_size(case: Case) -> RunSize:
     if d.refinement:                 # the graded lattice, counted coarse cell by coarse cell
         from ..resolution import Resolution
         resolution = Resolution.build(dx, d.smoothing_length_ratio, d.refinement)
-        fluid = sum(sum(resolution.counts(b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m).values())
-                    for b in case.fluid.blocks)
+        fluid = sum(sum(resolution.counts(*filled_block(b, dx)).values()) for b in case.fluid.blocks)
     else:
-        fluid = sum(_cells(b.x_max_m - b.x_min_m, dx) * _cells(b.y_max_m - b.y_min_m, dx) for b in case.fluid.blocks)
+        fluid = sum(whole_cells(b.x_max_m - b.x_min_m, dx) * whole_cells(b.y_max_m - b.y_min_m, dx)
+                    for b in case.fluid.blocks)
     t, layers = case.tank, d.resolved_wall_layers
     height = _cells(t.y_max_m - t.y_min_m, dx) + layers
     dummy = 2 * layers * height + layers * _cells(t.x_max_m - t.x_min_m, dx)
