@@ -88,7 +88,7 @@ def main() -> None:
         overrides.append(f"discretisation.refinement=[{{dx_m: {args.fine_dx}, x_min_m: {BOX[0]}, x_max_m: {BOX[1]}, "
                          f"y_min_m: {BOX[0]}, y_max_m: {BOX[1]}, band_supports: 4}}]")
     loaded = load_case(Path(__file__).resolve().parents[1] / "cases" / "hydrostatic_tank.yaml", overrides + args.set)
-    surface = loaded.case.fluid.blocks[0].y_max_m
+    surface = loaded.case.still_water_level_m
     if args.relax_sweeps and loaded.case.discretisation.refinement:
         runner._build = relaxed_build(args.relax_sweeps, surface, args.coarse_dx)
     if args.analyse_only:                 # the run in OUT, as it is

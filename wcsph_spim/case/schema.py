@@ -85,7 +85,8 @@ class Fluid(Strict):
     expected_max_speed_m_per_s: Optional[float] = Field(
         None, description="largest flow speed expected [m/s], for the c0 >= 10 max|v| check; "
         "default sqrt(2 g H) of the tallest water block", gt=0.0, le=1000.0)
-    blocks: list[Box] = Field(description="rectangles filled with water at rest", min_length=1)
+    blocks: list[Box] = Field(description="rectangles filled with water at rest: the whole cells of dx from each "
+                              "lower-left corner (a cell that does not fit stays empty; the loader warns)", min_length=1)
 
     @model_validator(mode="after")
     def _shifting_sees_the_surface(self) -> "Fluid":

@@ -94,7 +94,8 @@ class Solid(Strict):
     damping_per_s: float = Field(0.0, description="mass-proportional damping c [1/s]; 0 for none", ge=0.0, le=1e6)
     start_gap_m: Optional[float] = Field(
         None, description="with fluid: lift or lower the mesh so that the fluid's wall, half a node "
-        "spacing outside the lowest node, starts this high above the still water [m]; time_s then counts "
+        "spacing outside the lowest node, starts this high above the still water (the surface of the whole "
+        "cells the water fills) [m]; time_s then counts "
         "from first contact. Null keeps the mesh where it is", ge=0.0, le=100.0)
     fluid_load: Literal["pairwise", "pressure_traction"] = Field(
         "pairwise", description="how the fluid loads the nodes: 'pairwise', each node takes the exact "

@@ -13,7 +13,7 @@ fluid:
   density_diffusion: {delta: 0.1, hydrostatic_correction: true}
   free_surface_threshold: 0.8
   blocks:
-    - {x_min_m: 0.0, x_max_m: 1.0, y_min_m: 0.00625, y_max_m: 2.0}   # from the plate's fluid wall, s/2 above its nodes
+    - {x_min_m: 0.0, x_max_m: 1.0, y_min_m: 0.00625, y_max_m: 2.00625}   # 2 m (80 cells) from the plate's fluid wall, s/2 above its nodes
 tank: {x_min_m: 0.0, x_max_m: 1.0, y_min_m: -0.2, y_max_m: 2.5}
 solids:
   - name: plate
