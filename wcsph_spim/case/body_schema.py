@@ -91,7 +91,8 @@ class Body(Strict):
     shape: Shape
     motion: Motion
     start_gap_m: float = Field(0.0, description="height of the lowest point above the still surface (that "
-                               "of the whole cells the water fills) at the start [m]; negative: immersed that deep", ge=-100.0, le=100.0)
+                               "of the whole cells the water fills) at the start [m]; negative: immersed that deep",
+                               ge=-100.0, le=100.0)
     x_m: float = Field(0.0, description="x of the body origin at the start [m]", ge=-1e3, le=1e3)
 
     def body_vertices(self) -> list[tuple[float, float]]:
