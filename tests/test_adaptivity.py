@@ -87,14 +87,19 @@ def test_a_pass_splits_and_merges_the_particles_it_should_and_keeps_mass_and_mom
     assert not sm.adapt(solver)                   # nothing left to do: a second pass changes nothing
 
 
+def run_split_merge(out, case_file: str, dx: float, box: str, extra: list[str]):
+    """(loaded case, summary) of a completed run with one refinement box and a pass every 5 steps."""
+    loaded = load_case(CASES / case_file, [f"discretisation.dx_m={dx}", f"discretisation.refinement=[{box}]",
+                                           "discretisation.split_merge={interval_steps: 5}", *extra])
+    s = run_case(loaded, out).summary
+    assert s["status"] == "completed", s["message"]
+    return loaded, s
+
+
 def test_dam_break_through_a_refined_box_keeps_its_mass_and_the_maps_spacing(tmp_path):
     box = "{dx_m: 0.05, x_min_m: 0.6, x_max_m: 1.6, y_min_m: 0.6, y_max_m: 1.6}"
-    loaded = load_case(CASES / "dam_break.yaml", ["discretisation.dx_m=0.1", f"discretisation.refinement=[{box}]",
-                                                 "discretisation.split_merge={interval_steps: 5}",
-                                                 "time.end_time_s=0.7", "output.field_interval_s=0.1"])
-    result = run_case(loaded, tmp_path / "r")
-    s = result.summary
-    assert s["status"] == "completed", s["message"]
+    loaded, s = run_split_merge(tmp_path / "r", "dam_break.yaml", 0.1, box,
+                                ["time.end_time_s=0.7", "output.field_interval_s=0.1"])
     assert s["refinement_kind"] == "split_merge"
     sm = s["split_merge"]
     assert sm["splits"] > 20 and sm["merges"] > 10                 # the column's water left the box and entered it
@@ -124,12 +129,8 @@ def test_split_merge_without_a_refinement_map_is_refused():
 
 def test_a_box_that_follows_the_wedge_refines_the_water_where_the_wedge_goes(tmp_path):
     box = "{dx_m: 0.02, x_min_m: -0.4, x_max_m: 0.4, y_min_m: -0.2, y_max_m: 0.2, follows: wedge}"
-    loaded = load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.04", f"discretisation.refinement=[{box}]",
-                                                  "discretisation.split_merge={interval_steps: 5}",
-                                                  "output.field_interval_s=0.03", "references=[]"])
-    result = run_case(loaded, tmp_path / "r")
-    s = result.summary
-    assert s["status"] == "completed", s["message"]
+    loaded, s = run_split_merge(tmp_path / "r", "zhao_wedge.yaml", 0.04, box,
+                                ["output.field_interval_s=0.03", "references=[]"])
     with h5py.File(tmp_path / "r" / "fields.h5") as h5:
         frames = sorted(k for k in h5 if k.startswith("frame_"))
         first, last = h5[frames[0]], h5[frames[-1]]

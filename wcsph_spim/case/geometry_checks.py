@@ -87,15 +87,10 @@ def filled_block(block, dx: float) -> tuple[float, float, float, float]:
     """(x_min, x_max, y_min, y_max) [m] of the water the lattice puts in a block: the whole cells of
     dx (with refinement boxes the coarse dx, which the graded lattice fills whole) from its
     lower-left corner; a cell that does not fit is left empty, so water never overflows its block
-    (nor a tank wall the block meets)."""
+    (nor a tank wall the block meets). Its y_max is the free surface bodies and solids are placed
+    against, and the depth of the hydrostatic start counts from it."""
     return (block.x_min_m, block.x_min_m + whole_cells(block.x_max_m - block.x_min_m, dx) * dx,
             block.y_min_m, block.y_min_m + whole_cells(block.y_max_m - block.y_min_m, dx) * dx)
-
-
-def filled_top_m(block, dx: float) -> float:
-    """The surface of the water the lattice puts in a block (`filled_block`): the free surface bodies
-    and solids are placed against, and the depth of the hydrostatic start."""
-    return filled_block(block, dx)[3]
 
 
 def lattice_fit_warnings(case) -> list[str]:

@@ -366,9 +366,9 @@ class Case(Strict):
 
     @property
     def still_water_level_m(self) -> float:
-        """The water's surface as the lattice fills the blocks (whole cells: `filled_top_m`), the
+        """The water's surface as the lattice fills the blocks (whole cells: `filled_block`), the
         free surface bodies and solids are placed against."""
-        return max(checks.filled_top_m(b, self.discretisation.dx_m) for b in self.fluid.blocks)
+        return max(checks.filled_block(b, self.discretisation.dx_m)[3] for b in self.fluid.blocks)
 
 
 def case_warnings(case: Case) -> list[str]:
