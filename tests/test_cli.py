@@ -55,8 +55,11 @@ def test_cases_lists_every_shipped_case(cases_dir):
 @pytest.mark.parametrize("case_file", sorted(p.name for p in __import__("tests.conftest").conftest.CASES.glob("*.yaml")))
 def test_every_shipped_case_runs_a_few_steps(case_file, cases_dir, tmp_path):
     out = tmp_path / "run"
+    import yaml
+    refined = yaml.safe_load((cases_dir / case_file).read_text()).get("discretisation", {}).get("refinement", [])
+    boxes = [a for i in range(len(refined)) for a in ("--set", f"discretisation.refinement.{i}.dx_m=0.025")]
     result = runner.invoke(app, ["run", str(cases_dir / case_file), "--dx", "0.05", "--end-time", "2e-3",
-                                 "--out", str(out), "--quiet"])
+                                 "--out", str(out), "--quiet", *boxes])
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "completed" and summary["steps"] > 0

@@ -143,9 +143,15 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
 def _print_errors(errors: list[dict]) -> None:
     """One line per error measure; where there is none, why (coverage note of analysis.reference)."""
     for e in errors:
+        note = f" ({e['note']})" if e.get("note") else ""
+        if "height_simulated" in e:          # a profile's peak (analysis.surface_profile)
+            err.print(escape(f"  {e['column']} vs {e['reference']}: Cp {e['peak_simulated']:.4g} against "
+                             f"{e['peak_reference']:.4g} ({e['peak_relative_error']:+.1%}) at z/(Vt) "
+                             f"{e['height_simulated']:.4g} against {e['height_reference']:.4g} "
+                             f"({e['height_relative_error']:+.1%}){note}"), highlight=False)
+            continue
         l2 = e["relative_l2"]
         value = f"{l2:.3g}" if l2 is not None and l2 == l2 else "n/a"
-        note = f" ({e['note']})" if e.get("note") else ""
         err.print(escape(f"  {e['column']} vs {e['reference']}: relative L2 = {value}{note}"), highlight=False)
 
 
@@ -190,7 +196,7 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
             err.print(f"[red]error:[/red] {escape(str(d))}: no probes.csv (not a run directory)", highlight=False)
             raise typer.Exit(2)
     times, window, pixels = _snapshot_options(at, region, size)
-    from .analysis.plots import plot_runs
+    from .analysis.plots import plot_runs, plot_surfaces
     from .io.probes_csv import read_probe_csv
 
     name = "probes.svg" if svg else "probes.png"
@@ -208,6 +214,8 @@ def plot(run_dirs: List[Path] = typer.Argument(..., help="run directories (with 
             raise typer.Exit(2)
     path = plot_runs(list(run_dirs), target, columns=list(column) if column else None)
     err.print(escape(f"wrote {path}"), highlight=False)
+    for extra in plot_surfaces(list(run_dirs), target.parent, target.suffix):   # surface profiles
+        err.print(escape(f"wrote {extra}"), highlight=False)
     if not times and not animate:
         return
     from .analysis.snapshots import SnapshotRenderer

@@ -21,6 +21,7 @@ import numpy as np
 
 from . import __version__
 from .analysis.reference import Curve, compare, load_curve
+from .analysis.surface_profile import check_similarity_reference, surface_results
 from .case.loader import CaseError, LoadedCase, resolved_yaml
 from .core import SimulationError
 from .fluid.solver import FluidSolver
@@ -32,7 +33,7 @@ from .io.fields import ParticleFieldWriter
 from .io.probes_csv import ProbeCSV, read_probe_csv
 from .io.solid_fields import SolidFieldWriter
 from .solid.mesh import MeshError
-from .observers import FieldRecorder, ProbeRecorder, build_probes
+from .observers import FieldRecorder, ProbeRecorder, build_probes, build_surface_profiles
 from .adaptivity import SplitMerge
 from .scene import build_scene
 from .timeloop import Interrupted, TimeLoop
@@ -182,11 +183,20 @@ RUN_FILES = ("summary.json", "probes.csv", "fields.xdmf", "fields.h5", "solid.xd
 
 
 def earlier_run(out_dir: Path) -> list[str]:
-    """The outputs of an earlier run in out_dir (empty if none)."""
+    """The outputs of an earlier run in out_dir (empty if none): solid_<name>.* and surface_<name>*.csv too."""
     if not out_dir.is_dir():
         return []
     return sorted(p.name for p in out_dir.iterdir()
-                  if p.name in RUN_FILES or p.name.startswith("solid_") and p.suffix in (".xdmf", ".h5"))
+                  if p.name in RUN_FILES or p.name.startswith("solid_") and p.suffix in (".xdmf", ".h5")
+                  or p.name.startswith("surface_") and p.suffix == ".csv")
+
+
+@dataclass
+class RunProbes:
+    """What a run samples: the probes.csv row's probes, and each surface profile with its own file."""
+
+    rows: list
+    surfaces: list           # (SurfaceProfileProbe, SurfaceProfileValue)
 
 
 @dataclass
@@ -194,6 +204,7 @@ class Outputs:
     """The writers of a run directory and the observers that feed them."""
 
     csv: ProbeCSV
+    surface_csvs: list           # one ProbeCSV per surface profile
     observers: list
     field_writer: ParticleFieldWriter | None
     solid_writers: list           # (SolidFieldWriter, solid body)
@@ -201,13 +212,18 @@ class Outputs:
     def writers(self) -> list:
         return ([self.field_writer] if self.field_writer is not None else []) + [w for w, _ in self.solid_writers]
 
+    def csvs(self) -> list[ProbeCSV]:
+        return [self.csv] + self.surface_csvs
+
 
 def _build(loaded: LoadedCase):
     """Case -> scene, probes and fluid solver; a bad mesh, set or probe face is a CaseError here,
     before anything is written."""
     try:
         scene = build_scene(loaded.case, loaded.directory)
-        probes = build_probes(scene)
+        probes = RunProbes(build_probes(scene), build_surface_profiles(scene))
+        for probe, _ in probes.surfaces:
+            check_similarity_reference(loaded, probe)
     except (MeshError, CaseError) as exc:
         raise CaseError(f"{loaded.path}: {exc}") from None
     solver = None
@@ -222,7 +238,11 @@ def _open_outputs(case, scene, probes, solver, out_dir: Path, resume: bool) -> O
     """Probe CSV and field writers (kept as they are on resume, to be cut back to the checkpoint)."""
     offset = scene.first_contact_s
     csv = ProbeCSV(out_dir / "probes.csv", resume=resume)
-    observers = [ProbeRecorder(probes, csv, [c for p in case.probes for c in p.columns], offset)]
+    observers = [ProbeRecorder(probes.rows, csv, [c for p in case.probes for c in p.columns], offset)]
+    surface_csvs = []
+    for probe, value in probes.surfaces:
+        surface_csvs.append(ProbeCSV(out_dir / probe.file_name, resume=resume))
+        observers.append(ProbeRecorder([value], surface_csvs[-1], value.columns, offset))
     field_writer, solid_writers = None, []
     if case.output.field_interval_s is not None:
         if solver is not None:
@@ -235,7 +255,7 @@ def _open_outputs(case, scene, probes, solver, out_dir: Path, resume: bool) -> O
             solid_writers.append((writer, body))
             observers.append(FieldRecorder(writer, case.output.field_interval_s, offset,
                                            frame=lambda loop, b=body: b.solver))
-    return Outputs(csv, observers, field_writer, solid_writers)
+    return Outputs(csv, surface_csvs, observers, field_writer, solid_writers)
 
 
 def _split_merge(case, scene) -> SplitMerge | None:
@@ -275,7 +295,8 @@ def _execute(loop: TimeLoop, outputs: Outputs, offset: float, out_dir: Path, res
         for writer, body in outputs.solid_writers:
             writer.write_frame(loop.t_s - offset, body.solver)
     finally:
-        outputs.csv.close()
+        for csv in outputs.csvs():
+            csv.close()
     return status, cause, message
 
 
@@ -299,7 +320,8 @@ def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int],
     if payload is not None:
         restore_loop(loop, payload, out_dir / CHECKPOINT_FILE)     # refuses a checkpoint that does not fit
         loop.end_time_s, loop.stop_requested = case.time.end_time_s, False
-        outputs.csv.reopen()
+        for csv in outputs.csvs():
+            csv.reopen()
         for writer in outputs.writers():
             writer.reopen()
     write_text_atomic(out_dir / "case.yaml", resolved_yaml(case))
@@ -318,6 +340,7 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
     probes_csv = out_dir / "probes.csv" if csv_rows > 1 else None
     theory, theory_errors = theory_beside_run(loaded, out_dir, case.time.end_time_s - scene.first_contact_s,
                                               probes_csv)
+    surfaces, surface_errors = surface_results(loaded, out_dir)
     return {
         "case": case.name,
         "case_file": str(loaded.path),
@@ -342,8 +365,9 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
                        + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
            if scene.solids or scene.elastic else {}),
         "warnings": list(loaded.warnings),
-        "errors": (reference_errors(loaded, probes_csv) if probes_csv else []) + theory_errors,
+        "errors": (reference_errors(loaded, probes_csv) if probes_csv else []) + theory_errors + surface_errors,
         "theory": theory,
+        **({"surfaces": surfaces} if surfaces else {}),
     }
 
 

@@ -133,6 +133,22 @@ def richardson(h: np.ndarray, f: np.ndarray) -> float:
     return float(f3 + (f3 - f2) / (r ** p - 1.0))
 
 
+def peak_convergence(h: np.ndarray, summaries: list[dict], idx: list[int], key: str) -> str:
+    """Observed order of a peak's error against its exact value between successive dx, and the
+    Richardson estimate: from three dx by their differences, from two with the observed order."""
+    found = [next((e for e in summaries[i].get("errors", []) if _error_key(e) == key), {}) for i in idx]
+    peaks = np.array([e.get("peak_simulated", np.nan) for e in found], float)
+    exact = np.array([e.get("peak_reference", np.nan) for e in found], float)
+    orders = observed_order(h, np.abs(peaks - exact))
+    text = "observed order of the peak error between successive dx: " + ", ".join(f"{p:.2f}" for p in orders)
+    if len(peaks) >= 3:
+        return text + f"; Richardson peak estimate {richardson(h, peaks):.4g} (three finest dx)"
+    p, r = orders[-1], h[-2] / h[-1]
+    if np.isfinite(p) and p > 0:
+        text += f"; Richardson peak estimate {peaks[-1] + (peaks[-1] - peaks[-2]) / (r ** p - 1.0):.4g} (order {p:.2f})"
+    return text + f"; exact {exact[-1]:.4g}"
+
+
 def _error_key(e: dict) -> str:
     return f"{e['column']} vs {e['reference']}"
 
@@ -144,10 +160,13 @@ def tabulate(summaries: list[dict], runs: list[SweepRun]) -> tuple[list[str], li
         for e in s.get("errors", []):
             if _error_key(e) not in keys:
                 keys.append(_error_key(e))
+    heights = [k for k in keys if any("height_relative_error" in e for s in summaries for e in s.get("errors", [])
+                                      if _error_key(e) == k)]       # a profile peak's height (surface_profile)
     fine = bool(runs) and runs[0].spacing_fields != ("discretisation.dx_m",)
     header = ["fine_dx_m" if fine else "dx_m", "step_policy", "fluid_particles", "fluid_particles_by_spacing_m",
               "solid_nodes", "steps", "wall_time_s", "particle_steps_per_s"] \
-        + [f"{k} [relative L2]" for k in keys] + [f"{k} [peak error]" for k in keys]
+        + [f"{k} [relative L2]" for k in keys] + [f"{k} [peak error]" for k in keys] \
+        + [f"{k} [height error]" for k in heights]
     rows = []
     for s, r in zip(summaries, runs):
         errs = {_error_key(e): e for e in s.get("errors", [])}
@@ -156,7 +175,8 @@ def tabulate(summaries: list[dict], runs: list[SweepRun]) -> tuple[list[str], li
         rows.append([r.dx_m, r.policy, s.get("particles", {}).get("fluid", 0), levels, nodes, s["steps"],
                      round(s["wall_time_s"], 3), s.get("particle_steps_per_s")]
                     + [errs.get(k, {}).get("relative_l2") for k in keys]
-                    + [errs.get(k, {}).get("peak_relative_error") for k in keys])
+                    + [errs.get(k, {}).get("peak_relative_error") for k in keys]
+                    + [errs.get(k, {}).get("height_relative_error") for k in heights])
     notes = []
     for policy in sorted({r.policy for r in runs}):
         idx = [i for i, r in enumerate(runs) if r.policy == policy]
@@ -167,10 +187,13 @@ def tabulate(summaries: list[dict], runs: list[SweepRun]) -> tuple[list[str], li
             l2 = np.array([(rows[i][header.index(f"{k} [relative L2]")] or np.nan) for i in idx], float)
             peaks = [next((e.get("peak_simulated") for e in summaries[i].get("errors", []) if _error_key(e) == k), None)
                      for i in idx]
-            orders = ", ".join(f"{p:.2f}" for p in observed_order(h, l2))
-            line = f"{policy}, {k}: observed order of the relative L2 between successive dx: {orders}"
-            if all(p is not None for p in peaks):
-                line += f"; Richardson peak estimate {richardson(h, np.array(peaks, float)):.4g}"
+            if np.isfinite(l2).any():
+                orders = ", ".join(f"{p:.2f}" for p in observed_order(h, l2))
+                line = f"{policy}, {k}: observed order of the relative L2 between successive dx: {orders}"
+                if all(p is not None for p in peaks):
+                    line += f"; Richardson peak estimate {richardson(h, np.array(peaks, float)):.4g}"
+            else:                        # a peak against an exact value (a similarity solution's)
+                line = f"{policy}, {k}: " + peak_convergence(h, summaries, idx, k)
             notes.append(line)
     return header, rows, notes
 

@@ -112,3 +112,64 @@ def plot_runs(run_dirs: list[Path], out_path: Path, columns: list[str] | None = 
     fig.savefig(out_path)
     plt.close(fig)
     return out_path
+
+
+def _run_label(run_dir: Path, summary: dict) -> str:
+    levels = summary.get("fluid_particles_by_spacing_m", {})
+    spacing = min(levels, key=float) if levels else summary.get("dx_m", "?")
+    return f"{run_dir.name} (finest dx = {spacing} m)"
+
+
+def plot_surfaces(run_dirs: list[Path], out_dir: Path, suffix: str = ".png", dpi: int = 100) -> list[Path]:
+    """One figure per surface profile of the first run (surface_<name>.png in out_dir): the
+    envelope of the largest load pressure along the stretch, and the mean self-similar profile with
+    the reference's peak; the runs overlaid."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    summaries = [(d, json.loads((d / "summary.json").read_text())) for d in run_dirs]
+    paths = []
+    for name, first in summaries[0][1].get("surfaces", {}).items():
+        similar = "self_similar" in first
+        fig, axes = plt.subplots(1, 2 if similar else 1, figsize=(12 if similar else 6.5, 4.5), dpi=dpi, squeeze=False)
+        ax = axes[0, 0]
+        for d, s in summaries:
+            env = d / f"surface_{name}_envelope.csv"
+            if name in s.get("surfaces", {}) and env.is_file():
+                data = np.loadtxt(env, delimiter=",", comments="#", skiprows=0, ndmin=2)
+                ax.plot(data[:, 0] * 1e3, data[:, 3] * 1e-6, lw=1.2, label=_run_label(d, s))
+        ax.set_xlabel(f"{name}: distance along the stretch from its start [mm]")
+        ax.set_ylabel("largest load pressure over the run [MPa]")
+        ax.set_title("design envelope")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        if similar:
+            ax = axes[0, 1]
+            for d, s in summaries:
+                prof = d / f"surface_{name}_similarity.csv"
+                if prof.is_file():
+                    data = np.loadtxt(prof, delimiter=",", comments="#", ndmin=2)
+                    line, = ax.plot(data[:, 0], data[:, 1], lw=0.6, alpha=0.5)
+                    ax.plot(data[:, 0], data[:, 2], lw=1.4, color=line.get_color(),
+                            label=f"{_run_label(d, s)}: peak Cp {s['surfaces'][name]['self_similar']['peak_cp']:.3f} "
+                                  f"at {s['surfaces'][name]['self_similar']['peak_z_over_Vt']:.3f}")
+            ref = first["self_similar"].get("reference")
+            if ref:
+                ax.plot([ref["peak_z_over_Vt"]], [ref["peak_cp"]], "k*", ms=12,
+                        label=f"{ref['label']}: peak Cp {ref['peak_cp']:g} at {ref['peak_z_over_Vt']:g}")
+            w = first["self_similar"]["window_s"]
+            ax.set_xlim(-1.0, 1.0)
+            ax.set_xlabel("height above the still water level z / (V t) [-] (keel at -1); thin: bins, thick: fitted")
+            ax.set_ylabel("mean Cp = 2 p / (rho V^2) [-]")
+            ax.set_title(f"self-similar profile, mean over {w[0] * 1e3:g}-{w[1] * 1e3:g} ms")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        path = out_dir / f"surface_{name}{suffix}"
+        out_dir.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path)
+        plt.close(fig)
+        paths.append(path)
+    return paths

@@ -166,3 +166,57 @@ def outline_window(vertices: np.ndarray, px: float, py: float, width: float) -> 
     tangent = (b - a) / length
     inward = np.array([-tangent[1], tangent[0]])     # interior on the left of a counter-clockwise edge
     return OutlineWindow(int(edge), max(s0 - 0.5 * width, 0.0), min(s0 + 0.5 * width, length), length, inward)
+
+
+@dataclass(frozen=True)
+class OutlineTiles:
+    """`n` windows of one `width` tiling a straight stretch of one outline edge from the distance
+    `start` along it (from its first vertex), towards its end (`direction` 1) or its start (-1):
+    n `OutlineWindow`s that meet, whose shares are computed together."""
+
+    edge: int
+    start: float
+    direction: float
+    width: float
+    n: int
+    edge_length: float
+    inward: np.ndarray
+
+    def loads(self, edge: np.ndarray, along: np.ndarray, extent: float, weight: np.ndarray) -> np.ndarray:
+        """Sum of share * weight in each tile, the shares those of `OutlineWindow.weights`: a point
+        owns `extent` along its nearest edge centred on its foot, clipped to the edge's ends."""
+        on = edge == self.edge
+        lo = np.clip(along[on] - 0.5 * extent, 0.0, self.edge_length)
+        hi = np.clip(along[on] + 0.5 * extent, 0.0, self.edge_length)
+        span, w = hi - lo, weight[on]
+        keep = span > 0.0
+        u0, u1 = (lo[keep] - self.start) * self.direction / self.width, (hi[keep] - self.start) * self.direction / self.width
+        u_lo, u_hi = np.minimum(u0, u1), np.maximum(u0, u1)       # in tiles, from the stretch's start
+        per_length = w[keep] / span[keep]
+        first = np.floor(u_lo).astype(np.int64)
+        out = np.zeros(self.n)
+        for k in range(int(np.ceil(extent / self.width)) + 2):        # the tiles a point's extent can touch
+            j = first + k
+            overlap = np.clip(np.minimum(u_hi, j + 1) - np.maximum(u_lo, j), 0.0, None) * self.width
+            valid = (j >= 0) & (j < self.n) & (overlap > 0.0)
+            out += np.bincount(j[valid], weights=(per_length * overlap)[valid], minlength=self.n)
+        return out
+
+
+def outline_tiles(vertices: np.ndarray, start: tuple[float, float], end: tuple[float, float], n: int,
+                  tolerance: float) -> OutlineTiles:
+    """The tiles of the stretch from `start` to `end` (body coordinates), which must lie along one
+    edge (within `tolerance` [m]); ValueError naming the distance otherwise."""
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    mid = 0.5 * (start + end)
+    (edge,), _, _ = nearest_edges(np.array([mid[0]]), np.array([mid[1]]), vertices)
+    a, b = vertices[edge], vertices[(edge + 1) % len(vertices)]
+    length = float(np.hypot(*(b - a)))
+    tangent = (b - a) / length
+    normal = np.array([-tangent[1], tangent[0]])      # inward: interior on the left of a counter-clockwise edge
+    off = max(abs(float((start - a) @ normal)), abs(float((end - a) @ normal)))
+    if off > tolerance:
+        raise ValueError(f"the stretch from {start.tolist()} to {end.tolist()} m does not lie along one outline "
+                         f"edge (off edge {edge} by {off:.3g} m; allowed {tolerance:.3g} m)")
+    s0, s1 = float((start - a) @ tangent), float((end - a) @ tangent)
+    return OutlineTiles(int(edge), s0, 1.0 if s1 >= s0 else -1.0, abs(s1 - s0) / n, n, length, normal)

@@ -35,34 +35,43 @@ def _distances(point, plate) -> tuple[float, float]:
     return 0.0, min(s, length - s, h, thick - h)
 
 
+def _probe_points(probe) -> list[tuple[str, tuple[float, float]]]:
+    """(how to name it, point) of each point a probe places: its x_m, y_m, or a stretch's two ends."""
+    if hasattr(probe, "start_m"):
+        return [("start_m", tuple(probe.start_m)), ("end_m", tuple(probe.end_m))]
+    return [("", (probe.x_m, probe.y_m))]
+
+
 def solid_probe_problem(case, index: int, probe, spacing: float) -> str | None:
     solid = next(s for s in case.solids if s.name == probe.solid)
     if solid.mesh.kind == "file":
         return None
     tol = 0.5 * (solid.mesh.node_spacing_m or spacing) + 1e-9
-    where = f"probes.{index} ({probe.name}) at ({probe.x_m}, {probe.y_m}) m"
-    dist = [_distances((probe.x_m, probe.y_m), p) for p in _plates(solid.mesh)]
-    if probe.kind == "deflection" and min(d[0] for d in dist) > tol:
-        return f"{where} is outside solid '{solid.name}' (by {min(d[0] for d in dist):.3g} m)"
-    if probe.kind == "solid_pressure" and min(max(d) for d in dist) > tol:
-        return (f"{where} is not on the surface of solid '{solid.name}' (off by {min(max(d) for d in dist):.3g} m; "
-                f"allowed half a node spacing, {tol:.3g} m)")
+    for field, point in _probe_points(probe):
+        where = f"probes.{index} ({probe.name}){' ' + field if field else ''} at ({point[0]}, {point[1]}) m"
+        dist = [_distances(point, p) for p in _plates(solid.mesh)]
+        if probe.kind == "deflection" and min(d[0] for d in dist) > tol:
+            return f"{where} is outside solid '{solid.name}' (by {min(d[0] for d in dist):.3g} m)"
+        if probe.kind != "deflection" and min(max(d) for d in dist) > tol:
+            return (f"{where} is not on the surface of solid '{solid.name}' (off by {min(max(d) for d in dist):.3g} m; "
+                    f"allowed half a node spacing, {tol:.3g} m)")
     return None
 
 
 def body_probe_problem(case, index: int, probe) -> str | None:
     body = next(b for b in case.bodies if b.name == probe.body)
     v = np.array(body.body_vertices(), dtype=float)
-    p = np.array([probe.x_m, probe.y_m])
-    best = math.inf
-    for a, b in zip(v, np.roll(v, -1, axis=0)):
-        ab = b - a
-        u = min(max(float((p - a) @ ab) / float(ab @ ab), 0.0), 1.0)
-        best = min(best, float(np.linalg.norm(a + u * ab - p)))
     tol = case.discretisation.dx_m
-    if best > tol:
-        return (f"probes.{index} ({probe.name}) at ({probe.x_m}, {probe.y_m}) m (body coordinates) is "
-                f"{best:.3g} m from the outline of body '{body.name}'; allowed one dx, {tol:g} m")
+    for field, point in _probe_points(probe):
+        p = np.array(point)
+        best = math.inf
+        for a, b in zip(v, np.roll(v, -1, axis=0)):
+            ab = b - a
+            u = min(max(float((p - a) @ ab) / float(ab @ ab), 0.0), 1.0)
+            best = min(best, float(np.linalg.norm(a + u * ab - p)))
+        if best > tol:
+            return (f"probes.{index} ({probe.name}){' ' + field if field else ''} at ({point[0]}, {point[1]}) m "
+                    f"(body coordinates) is {best:.3g} m from the outline of body '{body.name}'; allowed one dx, {tol:g} m")
     return None
 
 

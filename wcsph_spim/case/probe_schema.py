@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
@@ -166,7 +167,88 @@ class BodyPressureProbe(SurfacePressureBase):
         return f"{self.name}_pressure_Pa"
 
 
+class SelfSimilarProfile(Strict):
+    """The mean self-similar pressure profile of a body entering at constant speed: Cp = 2 p / (rho V^2)
+    against z / (V t), z above the still water level and V t the keel's depth (docs/NUMERICS-notes.md,
+    'Surface profiles'). Averaged over every sample in the window, in bins of z / (V t)."""
+
+    window_s: tuple[float, float] = Field(description="[start, end] of the averaged time, from first contact [s]")
+    bin_width: float = Field(0.01, description="bin width in z / (V t) [-]", gt=0.0, le=0.5)
+    smoothing_bins: int = Field(
+        7, description="bins of the local quadratic least-squares fit (Savitzky-Golay) the peak is read from "
+        "[-]; odd; 1: the bins as they are", ge=1, le=51)
+    reference_file: Optional[str] = Field(
+        None, description="CSV of deadrise_deg, Cp_max, z_max / (V t) (e.g. ../reference/"
+        "wedge_similarity_zhao_faltinsen_1993.csv), relative to the case file; the row of the wedge's deadrise is used")
+    reference_label: str = Field("similarity solution", description="what the reference is, for plots and summary")
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not 0.0 <= self.window_s[0] < self.window_s[1]:
+            raise ValueError(f"window_s = {list(self.window_s)}: need 0 <= start < end [s, from first contact]")
+        if self.smoothing_bins % 2 == 0:
+            raise ValueError(f"smoothing_bins = {self.smoothing_bins}: must be odd (a fit centred on each bin)")
+        return self
+
+
+class SurfaceProfileProbe(ProbeBase):
+    """The load pressure along a stretch of a rigid body's outline or an elastic solid's surface [Pa]:
+    `windows` load windows (as `measure: load` probes) tiling the straight stretch from `start_m` to
+    `end_m`, written each sample to surface_<name>.csv (one column a window, plus a body's keel depth
+    and entry speed). After the run: the envelope of each window's largest pressure and its time
+    (surface_<name>_envelope.csv, summary.json `surfaces`), and with `self_similar` the mean
+    self-similar profile (surface_<name>_similarity.csv) and its peak against the reference."""
+
+    kind: Literal["surface_profile"]
+    body: Optional[str] = Field(None, description="the rigid body (give body or solid)")
+    solid: Optional[str] = Field(None, description="the elastic solid (give body or solid)")
+    face: Optional[str] = Field(None, description="with solid: the mesh face the stretch lies on (e.g. outer_face)")
+    start_m: tuple[float, float] = Field(description="stretch start (x, y) in body / undeformed solid coordinates [m]")
+    end_m: tuple[float, float] = Field(description="stretch end (x, y) in body / undeformed solid coordinates [m]")
+    windows: int = Field(description="load windows tiling the stretch [-]", ge=1, le=4000)
+    self_similar: Optional[SelfSimilarProfile] = Field(
+        None, description="with body: the mean self-similar profile Cp(z / V t) over a time window")
+
+    @model_validator(mode="after")
+    def _one_surface(self):
+        if (self.body is None) == (self.solid is None):
+            raise ValueError(f"probe {self.name}: give body or solid (exactly one)")
+        if self.solid is None and self.face is not None:
+            raise ValueError(f"probe {self.name}: face is a solid's mesh face; this probe is on body '{self.body}'")
+        if self.solid is not None and self.self_similar is not None:
+            raise ValueError(f"probe {self.name}: self_similar needs a rigid body's entry (body), not solid")
+        if math.dist(self.start_m, self.end_m) <= 0.0:
+            raise ValueError(f"probe {self.name}: start_m and end_m are the same point")
+        return self
+
+    @property
+    def length_m(self) -> float:
+        return math.dist(self.start_m, self.end_m)
+
+    @property
+    def columns(self) -> list[str]:
+        return []                # probes.csv carries none: the profile has its own file
+
+    @property
+    def file_name(self) -> str:
+        return f"surface_{self.name}.csv"
+
+    @property
+    def profile_columns(self) -> list[str]:
+        loads = [f"w{j:04d}_pressure_Pa" for j in range(self.windows)]
+        return loads + (["keel_depth_m", "entry_speed_m_per_s"] if self.body is not None else [])
+
+    def window_centres_m(self):
+        """(s along the stretch, x, y) of each window's centre [m], in body / solid coordinates."""
+        import numpy as np
+
+        s = (np.arange(self.windows) + 0.5) * (self.length_m / self.windows)
+        a, b = np.array(self.start_m), np.array(self.end_m)
+        xy = a + np.outer(s / self.length_m, b - a)
+        return s, xy[:, 0], xy[:, 1]
+
+
 Probe = Annotated[Union[PressureProbe, FrontProbe, KineticEnergyProbe, FluidMomentumProbe, TankForceProbe,
                         ImpulseProbe, BodyMotionProbe, BodyPressureProbe, DeflectionProbe, SolidEnergyProbe,
-                        SolidPressureProbe],
+                        SolidPressureProbe, SurfaceProfileProbe],
                   Field(discriminator="kind")]

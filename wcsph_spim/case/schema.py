@@ -18,7 +18,7 @@ from .body_schema import Body
 from .schema_base import Strict
 from .probe_schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, FluidMomentumProbe,  # noqa: F401
                            FrontProbe, ImpulseProbe, KineticEnergyProbe, PressureProbe, Probe, ProbeBase,
-                           SolidEnergyProbe, SolidPressureProbe, TankForceProbe)
+                           SolidEnergyProbe, SolidPressureProbe, SurfaceProfileProbe, TankForceProbe)
 from .solid_schema import Solid
 
 
@@ -260,12 +260,12 @@ class Case(Strict):
         if len(set(solid_names)) != len(solid_names):
             raise ValueError(f"solids: names must be unique, got {solid_names}")
         for i, probe in enumerate(self.probes):
-            if hasattr(probe, "solid") and probe.solid not in solid_names:
+            if getattr(probe, "solid", None) is not None and probe.solid not in solid_names:
                 raise ValueError(f"probes.{i} ({probe.name}) observes solid '{probe.solid}', "
                                  f"but the solids are {solid_names}")
             if self.fluid is None and probe.kind not in ("deflection", "solid_energy"):
                 raise ValueError(f"probes.{i} ({probe.name}): a '{probe.kind}' probe needs fluid")
-            if probe.kind in ("deflection", "solid_pressure"):
+            if probe.kind in ("deflection", "solid_pressure") or isinstance(probe, SurfaceProfileProbe) and probe.solid:
                 problem = checks.solid_probe_problem(self, i, probe, self.discretisation.dx_m)
                 if problem:
                     raise ValueError(problem)
@@ -333,10 +333,10 @@ class Case(Strict):
                 raise ValueError(f"bodies.{i} ({body.name}) spans x = {min(xs):.4g} .. {max(xs):.4g} m, "
                                  f"outside the tank's {tank_box.x_min_m:g} .. {tank_box.x_max_m:g} m")
         for i, probe in enumerate(self.probes):
-            if hasattr(probe, "body") and probe.body not in body_names:
+            if getattr(probe, "body", None) is not None and probe.body not in body_names:
                 raise ValueError(f"probes.{i} ({probe.name}) observes body '{probe.body}', "
                                  f"but the bodies are {body_names}")
-            if isinstance(probe, BodyPressureProbe) and probe.body in body_names:
+            if isinstance(probe, (BodyPressureProbe, SurfaceProfileProbe)) and probe.body in body_names:
                 problem = checks.body_probe_problem(self, i, probe)
                 if problem:
                     raise ValueError(problem)

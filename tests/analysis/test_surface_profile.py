@@ -1,0 +1,124 @@
+"""Surface profiles: the windows that tile a stretch, the envelope, the self-similar profile and its peak."""
+
+import json
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from wcsph_spim.analysis.surface_profile import envelope, profile_peak, self_similar_profile
+from wcsph_spim.bodies.geometry import outline_tiles, outline_window
+from wcsph_spim.case.loader import CaseError, load_case
+from wcsph_spim.observers import BodyLoadProbes, BodyTileLoads
+from wcsph_spim.runner import run_case
+
+from ..conftest import CASES
+
+WEDGE = np.array([[0.0, 0.0], [0.25, 0.144338], [0.25, 0.3], [-0.25, 0.3], [-0.25, 0.144338]])
+
+
+def _fake_solver(n: int, seed: int):
+    """Water particles beside the wedge's faces pushing on it with random forces."""
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(-0.25, 0.25, n)
+    y = np.abs(x) * math.tan(math.radians(30.0)) - rng.uniform(0.0, 0.01, n)
+    force = rng.normal(size=(n, 2))
+    state = SimpleNamespace(x=x, y=y, n_fluid=n)
+    return SimpleNamespace(state=state, group_forces_by_fluid=lambda group, out: force.copy()), force
+
+
+@pytest.mark.parametrize("start,end", [((0.0, 0.0), (0.25, 0.144338)), ((0.0, 0.0), (-0.25, 0.144338)),
+                                       ((0.05, 0.05 * 0.144338 / 0.25), (0.2, 0.2 * 0.144338 / 0.25))])
+def test_tiles_read_as_the_separate_windows_and_add_up_to_one_window_over_the_stretch(start, end):
+    """A surface profile's tiles, computed together, give each window's load as its own
+    `body_pressure` window would, and their loads add up to that of one window over the stretch."""
+    solver, _ = _fake_solver(400, 1)
+    body = SimpleNamespace(group=1, vertices=WEDGE, motion=SimpleNamespace(now=SimpleNamespace(x=0.0, y=0.0)))
+    length = math.dist(start, end)
+
+    def separate(n):
+        centres = (np.arange(n) + 0.5) / n
+        windows = [outline_window(WEDGE, start[0] + c * (end[0] - start[0]), start[1] + c * (end[1] - start[1]),
+                                  length / n) for c in centres]
+        probe = BodyLoadProbes(columns=[f"w{j}" for j in range(n)], body=body, windows=windows, spacing_m=0.004,
+                               n_fluid=400)
+        return np.array(probe.measure(solver))
+
+    whole = separate(1)[0] * length
+    assert abs(whole) > 1.0
+    for n in (7, 50, 231):
+        tiles = outline_tiles(WEDGE, start, end, n, tolerance=1e-6)
+        tiled = np.array(BodyTileLoads(columns=[], body=body, tiles=tiles, spacing_m=0.004, n_fluid=400).measure(solver))
+        np.testing.assert_allclose(tiled, separate(n), rtol=1e-8, atol=1e-10 * abs(whole))   # window ends to round-off
+        assert tiled.sum() * length / n == pytest.approx(whole, rel=1e-12)
+
+
+def test_a_stretch_across_two_edges_is_refused():
+    with pytest.raises(ValueError, match="does not lie along one outline edge"):
+        outline_tiles(WEDGE, (0.1, 0.057735), (-0.1, 0.057735), 10, tolerance=0.005)
+
+
+def test_envelope_gives_each_windows_largest_pressure_and_its_time():
+    t = np.array([0.0, 1.0, 2.0, 3.0])
+    p = np.array([[1.0, 5.0], [4.0, np.nan], [2.0, 6.0], [3.0, 0.0]])
+    peak, when = envelope(t, p)
+    assert peak.tolist() == [4.0, 6.0] and when.tolist() == [1.0, 2.0]
+
+
+def test_self_similar_profile_and_its_peak_recover_a_known_profile():
+    """A pressure history built from a known Cp(z / V t) (peak 6.927 at 0.4243, as the 30 deg
+    similarity solution) sampled by windows of 1.25 mm over 5-12.5 ms: the mean profile and the
+    parabola through its top give the peak back to 0.2 % and its height to 0.002."""
+    V, rho = 5.0, 1000.0
+
+    def cp_exact(z):
+        return 6.927 * np.exp(-((z - 0.4243) / 0.12) ** 2) + 0.5
+
+    t = np.arange(0.005, 0.0125 + 1e-12, 1e-4)
+    depth = V * t
+    heights = (np.arange(231) + 0.5) * 1.25e-3 * 0.5           # window centres above the keel, 30 deg
+    z = heights[None, :] / depth[:, None] - 1.0
+    pressure = 0.5 * rho * V ** 2 * cp_exact(z)
+    centres, cp, counts = self_similar_profile(pressure, heights, depth, np.full(t.size, V), rho, 0.01)
+    assert centres[0] - 0.005 <= -1.0 + 1e-9 and counts.sum() == np.count_nonzero(z <= 2.0)
+    peak, at = profile_peak(centres, cp)
+    assert peak == pytest.approx(6.927 + 0.5, rel=2e-3)
+    assert at == pytest.approx(0.4243, abs=2e-3)
+
+
+def test_a_stretch_off_the_body_outline_is_refused_naming_the_field():
+    with pytest.raises(CaseError, match=r"probes\.1 \(right_face\) end_m at \(0\.3, 0\.144338\).*outline"):
+        load_case(CASES / "wedge_similarity.yaml", ["probes.1.end_m=[0.3, 0.144338]"])
+
+
+def test_a_reference_without_the_wedges_deadrise_is_refused_before_the_run(tmp_path):
+    loaded = load_case(CASES / "wedge_similarity.yaml", ["bodies.0.shape.deadrise_deg=20.0",
+                                                         "probes.1.end_m=[0.25, 0.0909936]",
+                                                         "probes.2.end_m=[-0.25, 0.0909936]"])
+    with pytest.raises(CaseError, match=r"probes\.1 \(right_face\)\.self_similar\.reference_file.*no row for "
+                                        r"deadrise 20 deg"):
+        run_case(loaded, tmp_path / "r")
+    assert not (tmp_path / "r").exists()
+
+
+COARSE = ["discretisation.dx_m=0.02", "discretisation.refinement.0.dx_m=0.01", "output.field_interval_s=null",
+          "probes.1.windows=40", "probes.2.windows=40", "probes.1.self_similar.window_s=[0.001, 0.003]",
+          "probes.2.self_similar.window_s=[0.001, 0.003]"]
+
+
+def test_wedge_similarity_run_writes_profiles_envelopes_and_the_peak_against_the_reference(tmp_path):
+    run = run_case(load_case(CASES / "wedge_similarity.yaml", COARSE + ["time.end_time_s=0.003"]), tmp_path / "r")
+    assert run.completed
+    s = json.loads((tmp_path / "r" / "summary.json").read_text())
+    right = s["surfaces"]["right_face"]
+    assert right["windows"] == 40 and right["peak_pressure_Pa"] > 0.5 * 1000 * 25   # above rho V^2 / 2
+    assert 0.0 < right["peak_time_s"] <= 0.003
+    entry = next(e for e in s["errors"] if e["column"] == "surface right_face: self-similar Cp peak")
+    assert entry["peak_reference"] == 6.927 and entry["height_reference"] == 0.4243
+    assert math.isfinite(entry["peak_simulated"]) and right["self_similar"]["entry_speed_spread"] == 0.0
+    env = np.loadtxt(tmp_path / "r" / "surface_right_face_envelope.csv", delimiter=",", ndmin=2)
+    assert env.shape == (40, 5) and env[:, 3].max() == pytest.approx(right["peak_pressure_Pa"])
+    # the symmetric wedge: the two faces' profiles agree in the mean
+    left = s["surfaces"]["left_face"]["self_similar"]["peak_cp"]
+    assert left == pytest.approx(right["self_similar"]["peak_cp"], rel=0.1)

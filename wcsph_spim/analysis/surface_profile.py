@@ -1,0 +1,176 @@
+"""Surface profiles after a run (docs/NUMERICS-notes.md, 'Surface profiles').
+
+A `surface_profile` probe writes each window's load pressure at every sample (surface_<name>.csv).
+From that history:
+- the design envelope: each window's largest pressure and the time it came (surface_<name>_envelope.csv);
+- with `self_similar`, the mean self-similar profile of an entry at constant speed V: every sample
+  of every window in the time window becomes a point Cp = 2 p / (rho V^2) at z / (V t), z the window
+  centre's height above the still water level and V t the keel's depth, and the points are averaged
+  in bins of z / (V t) (surface_<name>_similarity.csv). Its peak (read from a local quadratic fit
+  over a few bins, the noise of single bins left out, then a parabola through the largest fitted bin
+  and its two neighbours) is compared with a similarity solution's Cp_max and z_max / (V t).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..case.loader import CaseError
+from ..io.probes_csv import read_probe_csv
+from ..io.tables import read_reference_csv
+
+
+Z_MAX = 2.0      # the profile's top, z / (V t): past the spray root of any deadrise above 5 deg
+
+
+def similarity_row(path: Path, deadrise_deg: float) -> tuple[float, float]:
+    """(Cp_max, z_max / (V t)) of the row of `deadrise_deg` in a file of deadrise_deg, Cp_max, z_max / (V t)."""
+    table = read_reference_csv(path)
+    match = np.flatnonzero(np.abs(table[:, 0] - deadrise_deg) < 1e-6)
+    if match.size == 0:
+        raise ValueError(f"{path}: no row for deadrise {deadrise_deg:g} deg (it has {table[:, 0].tolist()})")
+    return float(table[match[0], 1]), float(table[match[0], 2])
+
+
+def _wedge_deadrise(case, probe) -> float | None:
+    body = next(b for b in case.bodies if b.name == probe.body)
+    return getattr(body.shape, "deadrise_deg", None) if body.shape.kind == "wedge" else None
+
+
+def check_similarity_reference(loaded, probe) -> None:
+    """A self-similar reference that cannot be read is refused before the run, naming the field."""
+    ss = probe.self_similar
+    if ss is None or ss.reference_file is None:
+        return
+    index = loaded.case.probes.index(probe)
+    field = f"probes.{index} ({probe.name}).self_similar.reference_file"
+    deadrise = _wedge_deadrise(loaded.case, probe)
+    if deadrise is None:
+        raise CaseError(f"{field}: a similarity reference is tabulated by deadrise; body '{probe.body}' is not a wedge")
+    path = loaded.directory / ss.reference_file
+    if not path.is_file():
+        raise CaseError(f"{field}: no such file {path}")
+    try:
+        similarity_row(path, deadrise)
+    except ValueError as exc:
+        raise CaseError(f"{field}: {exc}") from None
+
+
+def envelope(t_s: np.ndarray, pressure: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each window's (column's) largest pressure [Pa] and the time it came [s]."""
+    filled = np.where(np.isfinite(pressure), pressure, -np.inf)
+    at = np.argmax(filled, axis=0)
+    peak = filled[at, np.arange(pressure.shape[1])]
+    return np.where(np.isfinite(peak), peak, np.nan), t_s[at]
+
+
+def self_similar_profile(pressure: np.ndarray, height_m: np.ndarray, depth_m: np.ndarray, speed_m_per_s: np.ndarray,
+                         rho_kg_per_m3: float, bin_width: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(bin centres of z / (V t), mean Cp, samples per bin) from pressure[sample, window], each
+    window's centre height above the keel and each sample's keel depth and entry speed."""
+    z = height_m[None, :] / depth_m[:, None] - 1.0
+    cp = 2.0 * pressure / (rho_kg_per_m3 * speed_m_per_s[:, None] ** 2)
+    keep = np.isfinite(cp) & np.isfinite(z) & (z <= Z_MAX)
+    z, cp = z[keep], cp[keep]
+    lo = math.floor(z.min() / bin_width) * bin_width
+    which = np.floor((z - lo) / bin_width + 1e-9).astype(np.int64)
+    counts = np.bincount(which)
+    sums = np.bincount(which, weights=cp)
+    mean = np.divide(sums, counts, out=np.full(counts.size, np.nan), where=counts > 0)
+    return lo + (np.arange(counts.size) + 0.5) * bin_width, mean, counts
+
+
+def smoothed(cp: np.ndarray, bins: int) -> np.ndarray:
+    """The profile after a local quadratic least-squares fit over `bins` bins (Savitzky-Golay,
+    order 2: a quadratic's peak is kept), empty bins filled linearly first; as it is for 1 bin."""
+    from scipy.signal import savgol_filter
+
+    ok = np.isfinite(cp)
+    if bins < 3 or ok.sum() < bins:
+        return cp.copy()
+    i = np.arange(cp.size)
+    filled = np.interp(i, i[ok], cp[ok])
+    return np.where(ok, savgol_filter(filled, bins, 2, mode="interp"), np.nan)
+
+
+def profile_peak(centres: np.ndarray, cp: np.ndarray) -> tuple[float, float]:
+    """(peak Cp, its z / (V t)): the vertex of the parabola through the largest bin and its
+    neighbours (the bin itself at an end or beside an empty bin)."""
+    i = int(np.nanargmax(cp))
+    if 0 < i < cp.size - 1 and np.isfinite(cp[i - 1]) and np.isfinite(cp[i + 1]):
+        y0, y1, y2 = cp[i - 1], cp[i], cp[i + 1]
+        curvature = y0 - 2.0 * y1 + y2
+        if curvature < 0.0:
+            shift = 0.5 * (y0 - y2) / curvature            # in bins, within +-1/2
+            return float(y1 - 0.25 * (y0 - y2) * shift), float(centres[i] + shift * (centres[1] - centres[0]))
+    return float(cp[i]), float(centres[i])
+
+
+def _write_csv(path: Path, header: list[str], columns: list[np.ndarray], comment: str) -> None:
+    data = np.column_stack(columns)
+    np.savetxt(path, data, delimiter=",", header=comment + "\n" + ",".join(header), comments="# ", fmt="%.8g")
+
+
+def surface_results(loaded, out_dir: Path) -> tuple[dict, list[dict]]:
+    """({probe name: envelope peak and self-similar peak}, errors against the similarity references)
+    for every surface_profile probe of the case whose file has samples; writes the envelope and
+    similarity CSVs beside it."""
+    from ..case.schema import SurfaceProfileProbe
+
+    case = loaded.case
+    results, errors = {}, []
+    for probe in (p for p in case.probes if isinstance(p, SurfaceProfileProbe)):
+        path = out_dir / probe.file_name
+        if not path.is_file() or sum(1 for _ in open(path, encoding="utf-8")) < 2:
+            continue                          # not written, or no sample yet
+        history = read_probe_csv(path)
+        t = history["time_s"]
+        p = np.column_stack([history[c] for c in probe.profile_columns[: probe.windows]])
+        s, x, y = probe.window_centres_m()
+        peak, when = envelope(t, p)
+        _write_csv(out_dir / f"surface_{probe.name}_envelope.csv", ["s_m", "x_m", "y_m", "peak_pressure_Pa", "time_s"],
+                   [s, x, y, peak, when], f"surface_profile '{probe.name}': each window's largest load pressure over "
+                   f"the run and its time from first contact; s along the stretch from start_m, x, y in "
+                   f"{'body' if probe.body else 'undeformed solid'} coordinates")
+        best = int(np.nanargmax(peak)) if np.isfinite(peak).any() else 0
+        out = {"file": probe.file_name, "windows": probe.windows, "window_m": probe.length_m / probe.windows,
+               "peak_pressure_Pa": float(peak[best]), "peak_s_m": float(s[best]), "peak_x_m": float(x[best]),
+               "peak_y_m": float(y[best]), "peak_time_s": float(when[best])}
+        if probe.self_similar is not None:
+            ss = probe.self_similar
+            body = next(b for b in case.bodies if b.name == probe.body)
+            keel_y = min(v[1] for v in body.body_vertices())
+            inside = (t >= ss.window_s[0]) & (t <= ss.window_s[1]) & (history["keel_depth_m"] > 0.0)
+            speed = history["entry_speed_m_per_s"][inside]
+            similarity = {"window_s": list(ss.window_s), "samples": int(inside.sum())}
+            if inside.sum() > 0:
+                centres, cp, counts = self_similar_profile(p[inside], y - keel_y, history["keel_depth_m"][inside],
+                                                           speed, case.fluid.density_kg_per_m3, ss.bin_width)
+                fitted = smoothed(cp, ss.smoothing_bins)
+                _write_csv(out_dir / f"surface_{probe.name}_similarity.csv", ["z_over_Vt", "Cp", "Cp_fitted", "samples"],
+                           [centres, cp, fitted, counts], f"surface_profile '{probe.name}': mean self-similar profile "
+                           f"over {ss.window_s[0]:g}-{ss.window_s[1]:g} s from first contact; Cp = 2 p / (rho V^2), "
+                           f"z above the still water level over the keel depth V t (the keel at -1); Cp_fitted: "
+                           f"a local quadratic fit over {ss.smoothing_bins} bins, which the peak is read from")
+                cp_peak, z_peak = profile_peak(centres, fitted)
+                spread = float(np.ptp(speed) / np.mean(speed))
+                similarity.update(peak_cp=cp_peak, peak_z_over_Vt=z_peak, entry_speed_spread=spread)
+                if ss.reference_file is not None:
+                    ref_cp, ref_z = similarity_row(loaded.directory / ss.reference_file, _wedge_deadrise(case, probe))
+                    entry = {"column": f"surface {probe.name}: self-similar Cp peak", "reference": ss.reference_label,
+                             "file": Path(ss.reference_file).name, "window_s": list(ss.window_s),
+                             "peak_reference": ref_cp, "peak_simulated": cp_peak,
+                             "peak_relative_error": (cp_peak - ref_cp) / ref_cp,
+                             "height_reference": ref_z, "height_simulated": z_peak,
+                             "height_relative_error": (z_peak - ref_z) / ref_z}
+                    if spread > 0.01:
+                        entry["note"] = (f"the entry speed varied by {spread:.1%} over the window: the profile is "
+                                         f"self-similar only at constant speed")
+                    errors.append(entry)
+                    similarity["reference"] = {"label": ss.reference_label, "peak_cp": ref_cp, "peak_z_over_Vt": ref_z}
+            out["self_similar"] = similarity
+        results[probe.name] = out
+    return results, errors
