@@ -97,14 +97,14 @@ def test_a_probe_in_a_following_box_reads_with_the_h_of_the_box_where_it_is_now(
     loaded = load_case(CASES / "zhao_wedge.yaml", ZHAO_REFINED + [f"discretisation.refinement=[{FOLLOWING}]"])
     scene, probes, solver = _build(loaded)
     wedge = scene.bodies[0]
-    point = probes[0]
+    point = probes.rows[0]
     assert point.h_m[0] == pytest.approx(1.3 * 0.04)                     # below the box at the start
     solver.state.y[wedge.start:wedge.stop] -= 0.15
     solver.evaluate()
     assert scene.resolution_map.h_at(point.x_m, point.y_m, solver.state)[0] == pytest.approx(1.3 * 0.02)
     moved = FOLLOWING.replace("y_min_m: -0.2, y_max_m: 0.2, follows: wedge", "y_min_m: -0.35, y_max_m: 0.05")
     fixed = load_case(CASES / "zhao_wedge.yaml", ZHAO_REFINED + [f"discretisation.refinement=[{moved}]"])
-    fixed_probe = _build(fixed)[1][0]
+    fixed_probe = _build(fixed)[1].rows[0]
     assert fixed_probe.h_m[0] == pytest.approx(1.3 * 0.02)
     assert point.measure(solver) == fixed_probe.measure(solver)
     assert point.measure(solver)[0] > 1000.0                            # in the water, 0.32 m deep
@@ -126,5 +126,5 @@ def test_the_front_counts_half_the_spacing_of_the_front_particle():
     box = "{dx_m: 0.02, x_min_m: 0.6, x_max_m: 1.4, y_min_m: 0.3, y_max_m: 1.2}"
     loaded = load_case(CASES / "dam_break.yaml", ["discretisation.dx_m=0.04", f"discretisation.refinement=[{box}]"])
     _, probes, solver = _build(loaded)
-    front = next(p for p in probes if type(p).__name__ == "FrontPositionProbe")
+    front = next(p for p in probes.rows if type(p).__name__ == "FrontPositionProbe")
     assert front.measure(solver)[0] == pytest.approx(1.0, abs=1e-12)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from wcsph_spim.analysis.convergence import observed_order, richardson
+from wcsph_spim.analysis.convergence import observed_order, peak_convergence, richardson
 from wcsph_spim.cli import app
 
 runner = CliRunner()
@@ -18,6 +18,25 @@ def test_observed_order_and_richardson_recover_a_known_order():
     assert observed_order(h, e) == pytest.approx([1.7, 1.7])
     f = 2.5 + 0.8 * h ** 2
     assert richardson(h, f) == pytest.approx(2.5, rel=1e-12)
+
+
+def test_richardson_refuses_differences_that_grow():
+    h = np.array([0.04, 0.02, 0.01])
+    assert np.isnan(richardson(h, np.array([6.19, 6.29, 6.55])))     # the 30 deg profile peaks: not asymptotic
+
+
+def test_a_profile_peak_reports_its_order_against_the_exact_value_and_an_estimate():
+    """Peaks against an exact value: the order of the error, and with two finest dx the
+    extrapolation at that order (6.927 back from a first-order sequence)."""
+    h = np.array([0.0025, 0.00125, 0.000625])
+    errors = [{"column": "surface f: self-similar Cp peak", "reference": "Z&F", "peak_simulated": 6.927 - 0.5 * dx / 0.0025,
+               "peak_reference": 6.927} for dx in h]
+    summaries = [{"errors": [e]} for e in errors]
+    text = peak_convergence(h, summaries, [0, 1, 2], "surface f: self-similar Cp peak vs Z&F")
+    assert "1.00, 1.00" in text and "Richardson peak estimate 6.927" in text
+    bent = [{"errors": [dict(errors[i], peak_simulated=v)]} for i, v in enumerate((6.19, 6.29, 6.55))]
+    text = peak_convergence(h, bent, [0, 1, 2], "surface f: self-similar Cp peak vs Z&F")
+    assert "not yet in the asymptotic range" in text and "estimate 6.81 from the two finest dx at an assumed first" in text
 
 
 def sweep(cases_dir, out, jobs):

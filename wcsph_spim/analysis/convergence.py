@@ -120,14 +120,14 @@ def observed_order(h: np.ndarray, e: np.ndarray) -> np.ndarray:
 
 def richardson(h: np.ndarray, f: np.ndarray) -> float:
     """Extrapolated value from the three finest resolutions (constant or varying ratio): the order
-    from f's differences, then f_fine + (f_fine - f_mid)/(r^p - 1). NaN without three values or
-    without monotone convergence."""
+    from f's differences, then f_fine + (f_fine - f_mid)/(r^p - 1). NaN without three values, without
+    monotone convergence, or with differences that grow (a negative order: not yet asymptotic)."""
     if len(f) < 3:
         return float("nan")
     (h1, h2, h3), (f1, f2, f3) = h[-3:], f[-3:]
     d1, d2 = f1 - f2, f2 - f3
-    if d1 == 0 or d2 == 0 or d1 * d2 < 0:
-        return float("nan")
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1):
+        return float("nan")          # not converging, or differences that grow: no asymptotic order
     r = h2 / h3
     p = math.log(abs(d1 / d2)) / math.log(h1 / h2)
     return float(f3 + (f3 - f2) / (r ** p - 1.0))
@@ -135,17 +135,22 @@ def richardson(h: np.ndarray, f: np.ndarray) -> float:
 
 def peak_convergence(h: np.ndarray, summaries: list[dict], idx: list[int], key: str) -> str:
     """Observed order of a peak's error against its exact value between successive dx, and the
-    Richardson estimate: from three dx by their differences, from two with the observed order."""
+    Richardson estimate: from three dx by their differences; where those do not give an order (two
+    dx, or differences that grow), from the two finest at an assumed first order (the order of the
+    error against the exact value would return the exact value itself)."""
     found = [next((e for e in summaries[i].get("errors", []) if _error_key(e) == key), {}) for i in idx]
     peaks = np.array([e.get("peak_simulated", np.nan) for e in found], float)
     exact = np.array([e.get("peak_reference", np.nan) for e in found], float)
     orders = observed_order(h, np.abs(peaks - exact))
     text = "observed order of the peak error between successive dx: " + ", ".join(f"{p:.2f}" for p in orders)
+    if len(peaks) >= 3 and np.isfinite(richardson(h, peaks)):
+        return text + f"; Richardson peak estimate {richardson(h, peaks):.4g} (three finest dx); exact {exact[-1]:.4g}"
     if len(peaks) >= 3:
-        return text + f"; Richardson peak estimate {richardson(h, peaks):.4g} (three finest dx)"
-    p, r = orders[-1], h[-2] / h[-1]
-    if np.isfinite(p) and p > 0:
-        text += f"; Richardson peak estimate {peaks[-1] + (peaks[-1] - peaks[-2]) / (r ** p - 1.0):.4g} (order {p:.2f})"
+        text += "; the three finest dx are not yet in the asymptotic range (their differences grow)"
+    if len(peaks) >= 2:              # the order is not known from the runs: first order assumed, and said
+        r = h[-2] / h[-1]
+        text += (f"; Richardson peak estimate {peaks[-1] + (peaks[-1] - peaks[-2]) / (r - 1.0):.4g} from the two "
+                 f"finest dx at an assumed first order")
     return text + f"; exact {exact[-1]:.4g}"
 
 

@@ -43,6 +43,9 @@ probes:
   # (the pressure the structure feels; the water's first row next to the plate reads higher: VALIDATION.md)
   - {kind: solid_pressure, name: A_load, solid: wedge, x_m: 0.0, y_m: 0.0, measure: load, face: outer_face}
   - {kind: solid_pressure, name: C_load, solid: wedge, x_m: 0.45, y_m: 0.079348, measure: load, face: outer_face}
+  # the design envelope: the load along the right plate's outer face, keel to chine, in windows of 10 mm
+  - {kind: surface_profile, name: right_plate, solid: wedge, face: outer_face, start_m: [0.0, 0.0],
+     end_m: [0.600044, 0.105803], windows: 61}
 output:
   probe_interval_s: 1.0e-5
   field_interval_s: 2.5e-4

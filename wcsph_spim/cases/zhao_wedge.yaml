@@ -28,6 +28,8 @@ time:
 probes:
   - {kind: body_motion, name: body, body: wedge}
   - {kind: tank_force, name: tank}
+  # the design envelope: the load along the right face, keel to chine, in windows of 2.5 mm
+  - {kind: surface_profile, name: right_face, body: wedge, start_m: [0.0, 0.0], end_m: [0.25, 0.144338], windows: 115}
 output:
   probe_interval_s: 1.0e-4
   field_interval_s: 0.005
