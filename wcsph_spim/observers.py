@@ -12,12 +12,11 @@ import numpy as np
 
 from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, FluidMomentumProbe, FrontProbe,
                           ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, SolidPressureProbe,
-                          SurfaceProfileProbe, TankForceProbe)
-from .bodies.geometry import nearest_edges, outline_tiles, outline_window
+                          TankForceProbe)
+from .bodies.geometry import nearest_edges, outline_window
 from .fluid.solver import FluidSolver
 from .resolution import ResolutionMap
 from .solid.mesh import MeshError
-from .case.loader import CaseError
 from .scene import Scene
 
 
@@ -112,6 +111,20 @@ class BodyMotionValue:
         return [float(fx), float(fy), float(self.body.motion.now.vy), self.body.keel_depth(self.still_water_level_m)]
 
 
+def body_pushes(solver: FluidSolver, body, scratch: np.ndarray):
+    """(nearest outline edge, distance along it, force on the body, scratch) of each water particle
+    that pushes on the body in the last evaluation; `scratch` (n_fluid, 2) is replaced when
+    splitting and merging changed the count."""
+    s = solver.state
+    if scratch.shape[0] != s.n_fluid:
+        scratch = np.empty((s.n_fluid, 2))
+    f = solver.group_forces_by_fluid(body.group, scratch)
+    touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
+    k = body.motion.now
+    edge, along, _ = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, body.vertices)
+    return edge, along, f[touching], scratch
+
+
 @dataclass
 class BodyLoadProbes:
     """Normal load per unit length that a rigid body receives over windows along its outline [Pa].
@@ -133,14 +146,7 @@ class BodyLoadProbes:
         self._by_fluid = np.empty((self.n_fluid, 2))
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        s = solver.state
-        if self._by_fluid.shape[0] != s.n_fluid:       # splitting and merging change the count
-            self._by_fluid = np.empty((s.n_fluid, 2))
-        f = solver.group_forces_by_fluid(self.body.group, self._by_fluid)
-        touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
-        k = self.body.motion.now
-        edge, along, _ = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, self.body.vertices)
-        push = f[touching]
+        edge, along, push, self._by_fluid = body_pushes(solver, self.body, self._by_fluid)
         return [float(w.weights(edge, along, self.spacing_m) @ (push @ w.inward)) / w.length for w in self.windows]
 
 
@@ -234,84 +240,6 @@ class SolidEnergyValue:
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = self.body.solver
         return [s.kinetic_energy, s.strain_energy, s.external_work, s.support_work]
-
-
-@dataclass
-class BodyTileLoads:
-    """The load pressure of windows tiling a stretch of a body's outline [Pa]: `BodyLoadProbes`'
-    measure for windows that meet, all at once (`OutlineTiles`)."""
-
-    columns: list[str]
-    body: object
-    tiles: object            # OutlineTiles
-    spacing_m: float
-    n_fluid: int
-
-    def __post_init__(self) -> None:
-        self._by_fluid = np.empty((self.n_fluid, 2))
-
-    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        s = solver.state
-        if self._by_fluid.shape[0] != s.n_fluid:
-            self._by_fluid = np.empty((s.n_fluid, 2))
-        f = solver.group_forces_by_fluid(self.body.group, self._by_fluid)
-        touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
-        k = self.body.motion.now
-        edge, along, _ = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, self.body.vertices)
-        load = self.tiles.loads(edge, along, self.spacing_m, f[touching] @ self.tiles.inward)
-        return (load / self.tiles.width).tolist()
-
-
-@dataclass
-class SurfaceProfileValue:
-    """A `surface_profile` probe's row: the load pressure of each window tiling the stretch [Pa]
-    (`BodyLoadProbes` on a body, `SolidLoadValue`s on a solid), then a body's keel depth [m] and
-    entry speed (downward positive) [m/s], which the self-similar profile scales by."""
-
-    columns: list[str]
-    windows: list            # objects with measure(solver) -> list of window pressures
-    body: object | None
-    still_water_level_m: float
-
-    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        row = [v for w in self.windows for v in w.measure(solver)]
-        if self.body is not None:
-            row += [self.body.keel_depth(self.still_water_level_m), -float(self.body.motion.now.vy)]
-        return row
-
-
-def build_surface_profiles(scene: Scene) -> list[tuple[SurfaceProfileProbe, SurfaceProfileValue]]:
-    """(probe, observer) of each `surface_profile` probe: its windows tile the stretch and meet."""
-    case = scene.case
-    bodies = {b.name: b for b in scene.bodies}
-    elastic = {e.name: e for e in scene.elastic}
-    out = []
-    for p in case.probes:
-        if not isinstance(p, SurfaceProfileProbe):
-            continue
-        width = p.length_m / p.windows
-        _, cx, cy = p.window_centres_m()
-        loads = [f"{p.name}_{c}" for c in p.profile_columns[: p.windows]]
-        if p.body is not None:
-            body = bodies[p.body]
-            body_h = float(scene.initial.h[body.start])
-            try:
-                tiles = outline_tiles(body.vertices, p.start_m, p.end_m, p.windows, case.discretisation.dx_m)
-            except ValueError as exc:
-                raise CaseError(f"probes.{case.probes.index(p)} ({p.name}): {exc}") from None
-            windows = [BodyTileLoads(columns=loads, body=body, tiles=tiles, n_fluid=scene.initial.n_fluid,
-                                     spacing_m=body_h / case.discretisation.smoothing_length_ratio)]
-        else:
-            body, e = None, elastic[p.solid]
-            segments = face_segments(e, p.face)
-            windows = []
-            for name, x, y in zip(loads, cx, cy):
-                segment, nodes, weights, length = e.body.surface_window(x, y, width, segments)
-                windows.append(SolidLoadValue(columns=[name], elastic=e, segment=segment, nodes=nodes,
-                                              weights=weights, length_m=length))
-        out.append((p, SurfaceProfileValue(columns=p.profile_columns, windows=windows, body=body,
-                                           still_water_level_m=case.still_water_level_m)))
-    return out
 
 
 def face_segments(elastic, face: str | None) -> np.ndarray:

@@ -33,7 +33,8 @@ from .io.fields import ParticleFieldWriter
 from .io.probes_csv import ProbeCSV, read_probe_csv
 from .io.solid_fields import SolidFieldWriter
 from .solid.mesh import MeshError
-from .observers import FieldRecorder, ProbeRecorder, build_probes, build_surface_profiles
+from .observers import FieldRecorder, ProbeRecorder, build_probes
+from .surface_profiles import build_surface_profiles
 from .adaptivity import SplitMerge
 from .scene import build_scene
 from .timeloop import Interrupted, TimeLoop

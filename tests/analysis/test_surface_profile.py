@@ -10,7 +10,8 @@ import pytest
 from wcsph_spim.analysis.surface_profile import envelope, profile_peak, self_similar_profile
 from wcsph_spim.bodies.geometry import outline_tiles, outline_window
 from wcsph_spim.case.loader import CaseError, load_case
-from wcsph_spim.observers import BodyLoadProbes, BodyTileLoads
+from wcsph_spim.observers import BodyLoadProbes
+from wcsph_spim.surface_profiles import BodyTileLoads
 from wcsph_spim.runner import run_case
 
 from ..conftest import CASES

@@ -1,0 +1,87 @@
+"""Surface profiles (`surface_profile` probes): load windows tiling a stretch of a rigid body's
+outline or an elastic solid's face, sampled into their own file (docs/NUMERICS-notes.md item 32;
+what the run's history becomes afterwards is `analysis/surface_profile.py`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bodies.geometry import outline_tiles
+from .case.loader import CaseError
+from .case.schema import SurfaceProfileProbe
+from .fluid.solver import FluidSolver
+from .observers import SolidLoadValue, body_pushes, face_segments
+from .scene import Scene
+
+
+@dataclass
+class BodyTileLoads:
+    """The load pressure of windows tiling a stretch of a body's outline [Pa]: `BodyLoadProbes`'
+    measure for windows that meet, all at once (`OutlineTiles`)."""
+
+    columns: list[str]
+    body: object
+    tiles: object            # OutlineTiles
+    spacing_m: float
+    n_fluid: int
+
+    def __post_init__(self) -> None:
+        self._by_fluid = np.empty((self.n_fluid, 2))
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        edge, along, push, self._by_fluid = body_pushes(solver, self.body, self._by_fluid)
+        return (self.tiles.loads(edge, along, self.spacing_m, push @ self.tiles.inward) / self.tiles.width).tolist()
+
+
+@dataclass
+class SurfaceProfileValue:
+    """A `surface_profile` probe's row: the load pressure of each window tiling the stretch [Pa]
+    (`BodyLoadProbes` on a body, `SolidLoadValue`s on a solid), then a body's keel depth [m] and
+    entry speed (downward positive) [m/s], which the self-similar profile scales by."""
+
+    columns: list[str]
+    windows: list            # objects with measure(solver) -> list of window pressures
+    body: object | None
+    still_water_level_m: float
+
+    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
+        row = [v for w in self.windows for v in w.measure(solver)]
+        if self.body is not None:
+            row += [self.body.keel_depth(self.still_water_level_m), -float(self.body.motion.now.vy)]
+        return row
+
+
+def build_surface_profiles(scene: Scene) -> list[tuple[SurfaceProfileProbe, SurfaceProfileValue]]:
+    """(probe, observer) of each `surface_profile` probe: its windows tile the stretch and meet."""
+    case = scene.case
+    bodies = {b.name: b for b in scene.bodies}
+    elastic = {e.name: e for e in scene.elastic}
+    out = []
+    for p in case.probes:
+        if not isinstance(p, SurfaceProfileProbe):
+            continue
+        width = p.length_m / p.windows
+        _, cx, cy = p.window_centres_m()
+        loads = [f"{p.name}_{c}" for c in p.profile_columns[: p.windows]]
+        if p.body is not None:
+            body = bodies[p.body]
+            body_h = float(scene.initial.h[body.start])
+            try:
+                tiles = outline_tiles(body.vertices, p.start_m, p.end_m, p.windows, case.discretisation.dx_m)
+            except ValueError as exc:
+                raise CaseError(f"probes.{case.probes.index(p)} ({p.name}): {exc}") from None
+            windows = [BodyTileLoads(columns=loads, body=body, tiles=tiles, n_fluid=scene.initial.n_fluid,
+                                     spacing_m=body_h / case.discretisation.smoothing_length_ratio)]
+        else:
+            body, e = None, elastic[p.solid]
+            segments = face_segments(e, p.face)
+            windows = []
+            for name, x, y in zip(loads, cx, cy):
+                segment, nodes, weights, length = e.body.surface_window(x, y, width, segments)
+                windows.append(SolidLoadValue(columns=[name], elastic=e, segment=segment, nodes=nodes,
+                                              weights=weights, length_m=length))
+        out.append((p, SurfaceProfileValue(columns=p.profile_columns, windows=windows, body=body,
+                                           still_water_level_m=case.still_water_level_m)))
+    return out
