@@ -73,6 +73,8 @@ def test_resumed_run_equals_the_run_never_stopped_bitwise_on_one_thread(case, ov
     assert first.summary["status"] == resumed.summary["status"] == "completed"
     assert resumed.summary["resumed_from_s"] == pytest.approx(t_mid)
     assert (tmp_path / "whole" / "probes.csv").read_text() == (tmp_path / "split" / "probes.csv").read_text()
+    for surface in (tmp_path / "whole").glob("surface_*.csv"):        # case 3's design envelope too
+        assert surface.read_text() == (tmp_path / "split" / surface.name).read_text(), surface.name
     assert_same_state(final_state(tmp_path / "whole"), final_state(tmp_path / "split"), rtol=0.0)
     assert resumed.summary["steps"] == whole.summary["steps"]
 
