@@ -59,7 +59,7 @@ def test_load_probes_tiling_the_outline_add_up_to_the_normal_part_of_the_body_fo
     body = scene.bodies[0]
     (probe,) = [p for p in build_probes(scene) if isinstance(p, BodyLoadProbes)]
     pressures = probe.measure(solver)
-    integrated = sum(p * w.length * w.inward for p, w in zip(pressures, probe.windows))
+    integrated = sum(p * w.length * w.inward for p, w in zip(pressures, probe.windows.windows))
     s = solver.state
     by_fluid = solver.group_forces_by_fluid(body.group, np.empty((s.n_fluid, 2)))
     on_dummies = solver.dummy_forces(body.start, body.stop, np.empty((body.stop - body.start, 2)))

@@ -13,7 +13,7 @@ import numpy as np
 from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, FluidMomentumProbe, FrontProbe,
                           ImpulseProbe, KineticEnergyProbe, PressureProbe, SolidEnergyProbe, SolidPressureProbe,
                           TankForceProbe)
-from .bodies.geometry import nearest_edges, outline_window
+from .bodies.geometry import OutlineWindowSet, nearest_edges, outline_window
 from .fluid.solver import FluidSolver
 from .resolution import ResolutionMap
 from .solid.mesh import MeshError
@@ -138,7 +138,7 @@ class BodyLoadProbes:
 
     columns: list[str]
     body: object
-    windows: list            # OutlineWindow
+    windows: object          # OutlineWindowSet (separate windows) or OutlineTiles (windows that meet)
     spacing_m: float
     n_fluid: int
 
@@ -147,7 +147,7 @@ class BodyLoadProbes:
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         edge, along, push, self._by_fluid = body_pushes(solver, self.body, self._by_fluid)
-        return [float(w.weights(edge, along, self.spacing_m) @ (push @ w.inward)) / w.length for w in self.windows]
+        return self.windows.pressures(edge, along, self.spacing_m, push)
 
 
 @dataclass
@@ -276,7 +276,8 @@ def build_probes(scene: Scene) -> list:
                                              h_m=np.full(len(shepard), body_h)))
         load = [p for p in on_body if p.measure == "load"]
         if load:
-            windows = [outline_window(body.vertices, p.x_m, p.y_m, p.window_m or 2.0 * body_h) for p in load]
+            windows = OutlineWindowSet(tuple(outline_window(body.vertices, p.x_m, p.y_m, p.window_m or 2.0 * body_h)
+                                             for p in load))
             probes.append(BodyLoadProbes(columns=[p.column for p in load], body=body, windows=windows,
                                          spacing_m=body_h / case.discretisation.smoothing_length_ratio,
                                          n_fluid=scene.initial.n_fluid))

@@ -6,39 +6,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from .bodies.geometry import outline_tiles
 from .case.loader import CaseError
 from .case.schema import SurfaceProfileProbe
 from .fluid.solver import FluidSolver
-from .observers import SolidLoadValue, body_pushes, face_segments
+from .observers import BodyLoadProbes, SolidLoadValue, face_segments
 from .scene import Scene
-
-
-@dataclass
-class BodyTileLoads:
-    """The load pressure of windows tiling a stretch of a body's outline [Pa]: `BodyLoadProbes`'
-    measure for windows that meet, all at once (`OutlineTiles`)."""
-
-    columns: list[str]
-    body: object
-    tiles: object            # OutlineTiles
-    spacing_m: float
-    n_fluid: int
-
-    def __post_init__(self) -> None:
-        self._by_fluid = np.empty((self.n_fluid, 2))
-
-    def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        edge, along, push, self._by_fluid = body_pushes(solver, self.body, self._by_fluid)
-        return (self.tiles.loads(edge, along, self.spacing_m, push @ self.tiles.inward) / self.tiles.width).tolist()
 
 
 @dataclass
 class SurfaceProfileValue:
     """A `surface_profile` probe's row: the load pressure of each window tiling the stretch [Pa]
-    (`BodyLoadProbes` on a body, `SolidLoadValue`s on a solid), then a body's keel depth [m] and
+    (`BodyLoadProbes` with `OutlineTiles` on a body, `SolidLoadValue`s on a solid), then a body's keel depth [m] and
     entry speed (downward positive) [m/s], which the self-similar profile scales by."""
 
     columns: list[str]
@@ -72,8 +51,8 @@ def build_surface_profiles(scene: Scene) -> list[tuple[SurfaceProfileProbe, Surf
                 tiles = outline_tiles(body.vertices, p.start_m, p.end_m, p.windows, case.discretisation.dx_m)
             except ValueError as exc:
                 raise CaseError(f"probes.{case.probes.index(p)} ({p.name}): {exc}") from None
-            windows = [BodyTileLoads(columns=loads, body=body, tiles=tiles, n_fluid=scene.initial.n_fluid,
-                                     spacing_m=body_h / case.discretisation.smoothing_length_ratio)]
+            windows = [BodyLoadProbes(columns=loads, body=body, windows=tiles, n_fluid=scene.initial.n_fluid,
+                                      spacing_m=body_h / case.discretisation.smoothing_length_ratio)]
         else:
             body, e = None, elastic[p.solid]
             segments = face_segments(e, p.face)

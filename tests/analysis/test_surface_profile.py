@@ -8,10 +8,9 @@ import numpy as np
 import pytest
 
 from wcsph_spim.analysis.surface_profile import envelope, profile_peak, self_similar_profile
-from wcsph_spim.bodies.geometry import outline_tiles, outline_window
+from wcsph_spim.bodies.geometry import OutlineWindowSet, outline_tiles, outline_window
 from wcsph_spim.case.loader import CaseError, load_case
 from wcsph_spim.observers import BodyLoadProbes
-from wcsph_spim.surface_profiles import BodyTileLoads
 from wcsph_spim.runner import run_case
 
 from ..conftest import CASES
@@ -42,15 +41,15 @@ def test_tiles_read_as_the_separate_windows_and_add_up_to_one_window_over_the_st
         centres = (np.arange(n) + 0.5) / n
         windows = [outline_window(WEDGE, start[0] + c * (end[0] - start[0]), start[1] + c * (end[1] - start[1]),
                                   length / n) for c in centres]
-        probe = BodyLoadProbes(columns=[f"w{j}" for j in range(n)], body=body, windows=windows, spacing_m=0.004,
-                               n_fluid=400)
+        probe = BodyLoadProbes(columns=[f"w{j}" for j in range(n)], body=body, windows=OutlineWindowSet(tuple(windows)),
+                               spacing_m=0.004, n_fluid=400)
         return np.array(probe.measure(solver))
 
     whole = separate(1)[0] * length
     assert abs(whole) > 1.0
     for n in (7, 50, 231):
         tiles = outline_tiles(WEDGE, start, end, n, tolerance=1e-6)
-        tiled = np.array(BodyTileLoads(columns=[], body=body, tiles=tiles, spacing_m=0.004, n_fluid=400).measure(solver))
+        tiled = np.array(BodyLoadProbes(columns=[], body=body, windows=tiles, spacing_m=0.004, n_fluid=400).measure(solver))
         np.testing.assert_allclose(tiled, separate(n), rtol=1e-8, atol=1e-10 * abs(whole))   # window ends to round-off
         assert tiled.sum() * length / n == pytest.approx(whole, rel=1e-12)
 

@@ -169,6 +169,17 @@ def outline_window(vertices: np.ndarray, px: float, py: float, width: float) -> 
 
 
 @dataclass(frozen=True)
+class OutlineWindowSet:
+    """Separate windows along an outline (`OutlineWindow`s, anywhere on it), read one by one."""
+
+    windows: tuple
+
+    def pressures(self, edge: np.ndarray, along: np.ndarray, extent: float, push: np.ndarray) -> list[float]:
+        """Each window's normal load per unit length from the points' forces `push` (n, 2)."""
+        return [float(w.weights(edge, along, extent) @ (push @ w.inward)) / w.length for w in self.windows]
+
+
+@dataclass(frozen=True)
 class OutlineTiles:
     """`n` windows of one `width` tiling a straight stretch of one outline edge from the distance
     `start` along it (from its first vertex), towards its end (`direction` 1) or its start (-1):
@@ -201,6 +212,10 @@ class OutlineTiles:
             valid = (j >= 0) & (j < self.n) & (overlap > 0.0)
             out += np.bincount(j[valid], weights=(per_length * overlap)[valid], minlength=self.n)
         return out
+
+    def pressures(self, edge: np.ndarray, along: np.ndarray, extent: float, push: np.ndarray) -> list[float]:
+        """Each tile's normal load per unit length from the points' forces `push` (n, 2)."""
+        return (self.loads(edge, along, extent, push @ self.inward) / self.width).tolist()
 
 
 def outline_tiles(vertices: np.ndarray, start: tuple[float, float], end: tuple[float, float], n: int,
