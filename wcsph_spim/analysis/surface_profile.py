@@ -124,8 +124,13 @@ def surface_results(loaded, out_dir: Path) -> tuple[dict, list[dict]]:
     results, errors = {}, []
     for probe in (p for p in case.probes if isinstance(p, SurfaceProfileProbe)):
         path = out_dir / probe.file_name
-        if not path.is_file() or sum(1 for _ in open(path, encoding="utf-8")) < 2:
-            continue                          # not written, or no sample yet
+        if not path.is_file():
+            continue
+        with open(path, encoding="utf-8") as fh:
+            fh.readline()                     # the header
+            sampled = bool(fh.readline())
+        if not sampled:
+            continue
         history = read_probe_csv(path)
         t = history["time_s"]
         p = np.column_stack([history[c] for c in probe.profile_columns[: probe.windows]])
