@@ -1,4 +1,4 @@
-"""Splitting and merging in a run (docs/NUMERICS-notes.md item 30): a pass splits and merges what it
+"""Splitting and merging in a run (docs/NUMERICS-notes.md item 29): a pass splits and merges what it
 should and counts it, mass and momentum kept to round-off; a run through a refined box keeps the
 water at the map's spacing; the case file refuses it without a map."""
 

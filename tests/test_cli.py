@@ -56,9 +56,12 @@ def test_cases_lists_every_shipped_case(cases_dir):
 def test_every_shipped_case_runs_a_few_steps(case_file, cases_dir, tmp_path):
     out = tmp_path / "run"
     import yaml
-    refined = yaml.safe_load((cases_dir / case_file).read_text()).get("discretisation", {}).get("refinement", [])
+    raw = yaml.safe_load((cases_dir / case_file).read_text())
+    refined = raw.get("discretisation", {}).get("refinement", [])
     boxes = [a for i in range(len(refined)) for a in ("--set", f"discretisation.refinement.{i}.dx_m=0.025")]
-    result = runner.invoke(app, ["run", str(cases_dir / case_file), "--dx", "0.05", "--end-time", "2e-3",
+    # a few steps: 2 ms, or a quarter of a short slam (at dx 0.05 a 30 m/s body crosses a spacing in 1.7 ms)
+    end_s = min(2e-3, 0.25 * raw["time"]["end_time_s"])
+    result = runner.invoke(app, ["run", str(cases_dir / case_file), "--dx", "0.05", "--end-time", str(end_s),
                                  "--out", str(out), "--quiet", *boxes])
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())

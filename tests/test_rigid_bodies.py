@@ -123,9 +123,9 @@ def test_fluid_momentum_changes_by_weight_minus_forces_on_body_and_tank(constant
 def test_load_windows_tiling_the_wedge_faces_add_up_to_the_force_on_it(constant_velocity_wedge):
     """The pressure the probes report is the pressure the body receives: twelve load windows per
     face, integrated over both faces, give the body's vertical force within the wall-pressure
-    issue's 5 % (mean over 4-12.5 ms; 0.966 in scripts/wedge_face_pressure.py's run, the rest the
+    issue's 5 % (mean over 4-12.5 ms; 0.966 at dx 0.005, the rest the
     pair forces' part tangential to the faces), where the water's Shepard reading half a spacing off the face adds up to 1.16
-    times it (VALIDATION.md, "Wall pressure")."""
+    times it (VALIDATION.md, "Rigid wedges")."""
     _, _, h = constant_velocity_wedge
     beta = np.radians(30.0)
     right = sum(h[f"R{j:02d}_pressure_Pa"] for j in range(12))

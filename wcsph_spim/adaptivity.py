@@ -1,5 +1,5 @@
 """Splitting and merging: the water keeps the spacing of the resolution map where it goes
-(docs/NUMERICS-notes.md item 30; the operations themselves in `fluid/split_merge.py`).
+(docs/NUMERICS-notes.md item 29; the operations themselves in `fluid/split_merge.py`).
 
 Every `interval_steps` steps the time loop asks `SplitMerge.adapt`:
 - a particle of spacing s where the map asks for s/2 or finer splits into four (one level a pass:

@@ -5,7 +5,7 @@ The solid's mesh nodes are the fluid's dummy particles of that body. Each fluid 
 2. the fluid step (the dummy pressures come from Adami et al. 2012);
 3. fluid -> nodal loads, one of (the case's `fluid_load`):
    'pairwise': each node takes the exact reaction of the SPH pairwise forces on its dummy particle,
-   so the solid receives exactly what the fluid feels (docs/NUMERICS-notes.md, item 16);
+   so the solid receives exactly what the fluid feels (docs/NUMERICS-notes.md, item 23);
    'pressure_traction': follower tractions f_I = -sum_{boundary segments at I} p n L / 2 (deformed
    n, L), p the mean of the segment's two dummy pressures (NUMERICS.md section 3);
 4. the solid advances over the fluid step, sub-cycled at its own stable step, with that load held.
@@ -154,7 +154,7 @@ class ElasticBody:
         deformation's: feeding the nodes' own acceleration back made the hydrostatic plate (plate
         135 kg/m^2 under 2000 kg/m^2 of water) unstable within 40-75 steps, whether taken from the
         last substep or averaged over the fluid step; with the rigid acceleration it is stable
-        (docs/NUMERICS-notes.md, item 15)."""
+        (docs/NUMERICS-notes.md, item 22)."""
         s = self.body.solver
         pos = s.positions()
         if ahead_s:

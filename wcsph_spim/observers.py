@@ -189,7 +189,7 @@ class DeflectionValue:
 class SolidPressureValue:
     """Pressure on an elastic solid's surface point: the Shepard fluid pressure where the fluid's
     wall is, half a node spacing outside the deformed boundary segment (the same measure as a rigid
-    body's surface probe; docs/NUMERICS-notes.md item 18) [Pa]."""
+    body's surface probe; docs/NUMERICS-notes.md item 30) [Pa]."""
 
     columns: list[str]
     elastic: object
@@ -215,7 +215,7 @@ class SolidPressureValue:
 class SolidLoadValue:
     """Normal fluid load per unit length that an elastic solid's nodes receive over a window along
     its surface [Pa]: sum(weights * load . inward normal) / window length, with the loads the solid
-    was given at the last step (docs/NUMERICS-notes.md item 22)."""
+    was given at the last step (docs/NUMERICS-notes.md item 31)."""
 
     columns: list[str]
     elastic: object

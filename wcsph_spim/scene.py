@@ -150,7 +150,7 @@ def water_particles(case: Case, resolution: Resolution) -> tuple[np.ndarray, ...
 
 
 def carve_bodies(case: Case, water: tuple[np.ndarray, ...], resolution: Resolution):
-    """Rigid bodies' body-fitted dummy layers (docs/NUMERICS-notes.md item 9) at the water's spacing
+    """Rigid bodies' body-fitted dummy layers (docs/NUMERICS-notes.md item 16) at the water's spacing
     where the body starts, and the water with what lies inside a body, or closer than half its
     spacing to its surface, removed."""
     d = case.discretisation
@@ -182,7 +182,7 @@ def carve_solids(solids: list[SolidBody], water: tuple[np.ndarray, ...]) -> tupl
 
 
 def ghost_rows(solid: SolidBody) -> tuple[np.ndarray, np.ndarray]:
-    """(host node, depth) of the ghost dummies behind a solid's dry face (item 17), none without one."""
+    """(host node, depth) of the ghost dummies behind a solid's dry face (item 24), none without one."""
     spec = solid.spec
     if not (spec.dry_face and spec.dry_layers):
         return np.zeros(0, np.int64), np.zeros(0)

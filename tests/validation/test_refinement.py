@@ -1,5 +1,4 @@
-"""Slow validation of `discretisation.refinement` (issue 17; VALIDATION.md, "Resolution where the
-slam is"): a refined run against the uniform run at its fine spacing, and the still tank with a
+"""Slow validation of `discretisation.refinement` (issue 17; VALIDATION.md, "Refinement"): a refined run against the uniform run at its fine spacing, and the still tank with a
 band. Bars not met are strict xfails stating the numbers."""
 
 import numpy as np
@@ -58,7 +57,7 @@ def test_refined_slam_load_at_a_matches_the_uniform_run(scolan_pair):
 
 @pytest.mark.xfail(strict=True, reason="bar not met: the C load peak of the 0.02 / 0.01 run is 0.928 of the "
                    "uniform 0.01 run's (bar 2 %; 0.980 at 0.01 / 0.005 against uniform 0.005, 1.004 at "
-                   "0.01 / 0.0025 against uniform 0.0025: VALIDATION.md, 'Resolution where the slam is')")
+                   "0.01 / 0.0025 against uniform 0.0025: VALIDATION.md, 'Refinement')")
 def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
     (_, h_ref), (_, h_uni) = scolan_pair
     ratio = h_ref["C_load_pressure_Pa"].max() / h_uni["C_load_pressure_Pa"].max()
@@ -70,7 +69,7 @@ def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
                    "is 2.53 % (L2) off the uniform 0.01 run's (2.86 % before splits waited for room), against "
                    "0.89 % for the fixed box: VALIDATION.md, 'Splitting and merging'")
 def test_slam_in_a_box_that_follows_the_wedge_with_split_merge_reproduces_the_uniform_run(scolan_pair, tmp_path_factory):
-    """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 30): B's history
+    """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 29): B's history
     within 2 % of the uniform 0.01 run's, mass and momentum kept to round-off by every pass."""
     box = "[{dx_m: 0.01, x_min_m: -0.7, x_max_m: 0.7, y_min_m: -0.12, y_max_m: 0.3, follows: wedge}]"
     s_fol, h_fol = run(tmp_path_factory, "scolan_wedge.yaml", ["discretisation.dx_m=0.02", f"discretisation.refinement={box}",

@@ -55,7 +55,7 @@ def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.
     # half a spacing from every other face, within 5 %: a face's along-face spacing is its length over
     # a whole number of points, up to a few % off dx, and a 45 deg keel's corner point stands at half
     # that spacing from the other face (0.498 dx at dx = 0.005, 0.491 at 0.02): without the margin it
-    # was dropped at some dx and kept at others (VALIDATION.md, "Wall pressure")
+    # was dropped at some dx and kept at others (tests/bodies/test_geometry.py)
     inside &= distance_to_boundary(pts[:, 0], pts[:, 1], vertices) >= 0.475 * dx
     pts = pts[inside]
     # order: nearest the surface first, so corners keep the outer rows

@@ -111,7 +111,7 @@ class SolidPressureProbe(SurfacePressureBase):
     """Pressure at a point of an elastic solid's surface [Pa]. `measure: load`: the normal fluid load
     the solid's nodes receive over a window along the deformed surface, per unit length.
     `measure: fluid`: the Shepard average of the water within reach of the fluid's wall, half a node
-    spacing outside the nearest boundary segment of the deformed mesh (item 18)."""
+    spacing outside the nearest boundary segment of the deformed mesh (item 30)."""
 
     kind: Literal["solid_pressure"]
     solid: str = Field(description="name of the solid")

@@ -55,7 +55,7 @@ class Shifting(Strict):
     """Particle shifting of delta-plus-SPH (Sun et al. 2017): after every step each particle moves by
     dr = -CFL Ma (2h)^2 sum_b [1 + R (W_ab / W(dx))^n] grad_a W_ab V_b (CFL the case's, Ma = max|v|/c0),
     the density and velocity carried with it to first order; beside a wall and near the free surface
-    only along them, on the free surface not at all (docs/NUMERICS-notes.md item 26). Off by default:
+    only along them, on the free surface not at all (docs/NUMERICS-notes.md item 13). Off by default:
     on case 3 it lowers the keel pressure by 15-20 % and doubles the run time (VALIDATION.md)."""
 
     r: float = Field(0.2, description="anti-clustering coefficient R [-]", ge=0.0, le=1.0)
@@ -69,7 +69,7 @@ class Fluid(Strict):
     formulation: Literal["default", "paper"] = Field(
         "default", description="'paper': the seed paper's method (Shi et al. 2020), for its own comparison: the "
         "predictor-corrector integrator and no particle shifting, the walls as in the default; 'default': "
-        "what measures best (docs/NUMERICS-notes.md item 27)")
+        "what measures best (docs/NUMERICS-notes.md item 14)")
     density_kg_per_m3: float = Field(1000.0, description="reference density rho0 [kg/m^3]", ge=500.0, le=2000.0)
     sound_speed_m_per_s: float = Field(description="artificial sound speed c0 [m/s]", ge=1.0, le=5000.0)
     gravity_m_per_s2: float = Field(9.81, description="gravity magnitude, acting along -y [m/s^2]", ge=0.0, le=100.0)
@@ -143,7 +143,7 @@ class Refinement(Strict):
 
 
 class SplitMerge(Strict):
-    """Particle splitting and merging (docs/NUMERICS-notes.md item 30): water keeps the spacing of the
+    """Particle splitting and merging (docs/NUMERICS-notes.md item 29): water keeps the spacing of the
     refinement map where it goes, for runs whose water crosses the bands (a dam break)."""
 
     interval_steps: int = Field(10, description="time steps between split-and-merge passes [-]", ge=1, le=10000)

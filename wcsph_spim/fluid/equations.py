@@ -123,7 +123,7 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     one thread), a pair across levels from the particle on the lower finest-lattice row (on one row,
     the finer). Rows are dealt out in strips as tall as the coarsest level's reach: a strip writes
     its own rows and the strip above, so the even strips run in parallel, then the odd ones. Each
-    sum is added in the same order whatever the number of threads (docs/NUMERICS-notes.md item 29;
+    sum is added in the same order whatever the number of threads (docs/NUMERICS-notes.md item 6;
     tests/fluid/test_equations_brute_force.py checks against all pairs).
     """
     n_groups = group_accel.shape[1]

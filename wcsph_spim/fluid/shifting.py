@@ -1,5 +1,5 @@
 """Particle shifting of delta-plus-SPH (Sun et al. 2017), the case option `fluid.shifting`
-(docs/NUMERICS-notes.md item 26). Off by default; measured in VALIDATION.md, "Wall pressure"."""
+(docs/NUMERICS-notes.md item 13). Off by default; why: NUMERICS-notes, "Design decisions", D5."""
 
 import numpy as np
 from numba import njit, prange
@@ -20,7 +20,7 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
     Sun et al.'s lambda). Beside a wall only the part along the wall is kept, its normal the dummies'
     part of grad(kernel sum): with the dummies in the sum the water gathered at the walls and in the
     corners of a still tank (bottom pressure 5 % low), without them and unprojected it entered the
-    walls (VALIDATION.md, "Wall pressure").
+    walls (NUMERICS-notes D5).
     out[a] = (dx, dy, d rho, d vx, d vy): the displacement and the first-order change of density and
     velocity it carries, grad(phi) . dr with grad(phi)_a = sum_b (phi_b - phi_a) grad_a W_ab V_b over the
     water, so that a shifted particle takes the field of the place it moves to."""

@@ -1,4 +1,4 @@
-"""Particle splitting and merging between refinement levels (docs/NUMERICS-notes.md item 30).
+"""Particle splitting and merging between refinement levels (docs/NUMERICS-notes.md item 29).
 
 After Vacondio et al. (2013, 2016): water entering finer water is split, water leaving it merged.
 Levels here differ by two in spacing, so both operations work in fours:
