@@ -14,10 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from wcsph_spim.analysis.hydroelastic import NoTheory, theory_for_case
+from wcsph_spim.analysis.hydroelastic import theory_for_case
 from wcsph_spim.analysis.reference import Curve, compare
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
+from wcsph_spim.errors import NoTheory
 
 WINDOWS = {"B_deflection_m": (0.3e-3, 2.2e-3), "A_pressure_Pa": (0.2e-3, 1.0e-3)}
 

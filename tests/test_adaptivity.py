@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from wcsph_spim.adaptivity import SplitMerge
-from wcsph_spim.case.loader import CaseError, load_case
+from wcsph_spim.case.loader import load_case
 from wcsph_spim.core import FluidParameters
 from wcsph_spim.fluid.solver import FluidSolver
 from wcsph_spim.resolution import Resolution, ResolutionMap
@@ -20,6 +20,7 @@ from wcsph_spim.runner import _build, run_case
 from wcsph_spim.state import ParticleState
 
 from tests.conftest import CASES
+from wcsph_spim.errors import CaseError
 
 COARSE, FINE, H_RATIO = 0.04, 0.02, 1.3
 

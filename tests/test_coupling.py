@@ -6,7 +6,6 @@ import pytest
 
 from tests.conftest import CASES
 from wcsph_spim.case.loader import load_case
-from wcsph_spim.case.loader import CaseError
 from wcsph_spim.coupling import node_dummy_volumes
 from wcsph_spim.observers import SolidLoadValue, face_segments
 from wcsph_spim.solid.body import face_forces
@@ -15,6 +14,7 @@ from wcsph_spim.solid.mesh import plate, wedge_plates
 from wcsph_spim.io.probes_csv import read_probe_csv
 from wcsph_spim.runner import run_case
 from wcsph_spim.scene import build_scene
+from wcsph_spim.errors import CaseError
 
 G = 9.81
 

@@ -7,12 +7,13 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from wcsph_spim.case.loader import CaseError, load_case
+from wcsph_spim.case.loader import load_case
 from wcsph_spim.case.size import estimate_size
 from wcsph_spim.resolution import Resolution
 from wcsph_spim.runner import _build
 
 from tests.conftest import CASES
+from wcsph_spim.errors import CaseError
 
 BOX = "{dx_m: %s, x_min_m: 0.3, x_max_m: 0.7, y_min_m: 0.3, y_max_m: 0.7}"
 

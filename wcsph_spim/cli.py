@@ -17,8 +17,9 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from .case.loader import CaseError, LoadedCase, load_case, resolved_yaml
+from .case.loader import LoadedCase, load_case, resolved_yaml
 from .case.shipped import locate_case, shipped_case_names, shipped_cases_dir
+from .errors import CaseError, NoTheory
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Water entry of rigid and elastic bodies: WCSPH fluid coupled with an ES-PIM solid.")
@@ -328,7 +329,7 @@ def theory(case: Path = typer.Argument(..., help="case file (YAML)"),
         if value is not None:
             sets.append(f"theory.{name}={value}")
     loaded = _load(case, sets, None, end_time)
-    from .analysis.hydroelastic import NoTheory, theory_for_case
+    from .analysis.hydroelastic import theory_for_case
     from .analysis.hydroelastic.case_theory import reference_errors_of
 
     try:

@@ -23,11 +23,3 @@ class FluidParameters:
     shift_r: float = 0.2
     shift_exponent: int = 4
     shift_interior: float = 0.95
-
-
-class SimulationError(RuntimeError):
-    """A run that cannot go on; the message names the cause, time, step and particle."""
-
-    def __init__(self, cause: str, message: str):
-        super().__init__(message)
-        self.cause = cause

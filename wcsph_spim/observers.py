@@ -16,8 +16,8 @@ from .case.schema import (BodyMotionProbe, BodyPressureProbe, DeflectionProbe, F
 from .bodies.geometry import OutlineWindowSet, nearest_edges, outline_window
 from .fluid.solver import FluidSolver
 from .resolution import ResolutionMap
-from .solid.mesh import MeshError
 from .scene import Scene
+from .errors import MeshError
 
 
 @dataclass

@@ -22,8 +22,7 @@ import numpy as np
 from . import __version__
 from .analysis.reference import Curve, compare, load_curve
 from .analysis.surface_profile import check_similarity_reference, surface_results
-from .case.loader import CaseError, LoadedCase, resolved_yaml
-from .core import SimulationError
+from .case.loader import LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver
 from .integrators import INTEGRATORS
 from .io.atomic import write_text_atomic
@@ -32,12 +31,12 @@ from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint
 from .io.fields import ParticleFieldWriter
 from .io.probes_csv import ProbeCSV, read_probe_csv
 from .io.solid_fields import SolidFieldWriter
-from .solid.mesh import MeshError
 from .observers import FieldRecorder, ProbeRecorder, build_probes
 from .surface_profiles import build_surface_profiles
 from .adaptivity import SplitMerge
 from .scene import build_scene
-from .timeloop import Interrupted, TimeLoop
+from .timeloop import TimeLoop
+from .errors import CaseError, Interrupted, MeshError, NoTheory, SimulationError
 
 
 @dataclass
@@ -69,7 +68,7 @@ def reference_errors(loaded: LoadedCase, probes_csv: Path) -> list[dict]:
 def theory_beside_run(loaded: LoadedCase, out_dir: Path, end_time_s: float, probes_csv: Path | None) -> tuple[dict, list[dict]]:
     """The case's theory (HYDROELASTIC.md or rigid-wedge theory) written as theory.csv/json beside
     the run, and the run's errors against it on the theory's own time range."""
-    from .analysis.hydroelastic import NoTheory, theory_for_case
+    from .analysis.hydroelastic import theory_for_case
 
     try:
         result = theory_for_case(loaded.case, end_time_s)

@@ -16,16 +16,15 @@ from .bodies.geometry import body_fitted_shell, distance_to_boundary, point_in_p
 from .bodies.motion import ConstantVelocity, FreeFallHeave, VelocityHistory
 from .bodies.rigid import RigidBody
 from .case.body_schema import Body
-from .case.loader import CaseError
 from .case.geometry_checks import filled_block
 from .case.schema import Case
 from .solid.body import SolidBody
-from .solid.mesh import MeshError
 from .core import FluidParameters
 from .io.tables import read_reference_csv
 from .resolution import Resolution, ResolutionMap
 from .state import ParticleState
 from .coupling import ElasticBody, node_dummy_volumes
+from .errors import CaseError, MeshError
 
 
 @dataclass

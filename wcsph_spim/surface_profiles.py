@@ -7,11 +7,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .bodies.geometry import outline_tiles
-from .case.loader import CaseError
 from .case.schema import SurfaceProfileProbe
 from .fluid.solver import FluidSolver
 from .observers import BodyLoadProbes, SolidLoadValue, face_segments
 from .scene import Scene
+from .errors import CaseError
 
 
 @dataclass

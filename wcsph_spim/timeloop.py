@@ -17,9 +17,9 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from .core import SimulationError
 from .fluid.solver import FluidSolver
 from .integrators import PredictEvaluateCorrect, Systems
+from .errors import Interrupted, SimulationError
 
 
 class Observer(Protocol):
@@ -230,7 +230,3 @@ class TimeLoop:
             self._check_at_sample(self.step)
             self._sample()
             self.next_sample = (self.n_samples + 1) * self.sample_interval_s
-
-
-class Interrupted(Exception):
-    """The run was asked to stop (SIGINT / SIGTERM); a checkpoint was written first."""

@@ -9,11 +9,12 @@ import pytest
 
 from wcsph_spim.analysis.surface_profile import envelope, profile_peak, self_similar_profile
 from wcsph_spim.bodies.geometry import OutlineWindowSet, outline_tiles, outline_window
-from wcsph_spim.case.loader import CaseError, load_case
+from wcsph_spim.case.loader import load_case
 from wcsph_spim.observers import BodyLoadProbes
 from wcsph_spim.runner import run_case
 
 from ..conftest import CASES
+from wcsph_spim.errors import CaseError
 
 WEDGE = np.array([[0.0, 0.0], [0.25, 0.144338], [0.25, 0.3], [-0.25, 0.3], [-0.25, 0.144338]])
 

@@ -3,7 +3,8 @@
 import pytest
 import yaml
 
-from wcsph_spim.case.loader import CaseError, apply_override, load_case
+from wcsph_spim.case.loader import apply_override, load_case
+from wcsph_spim.errors import CaseError
 
 
 def write_case(tmp_path, cases_dir, edit):

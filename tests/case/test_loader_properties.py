@@ -14,8 +14,9 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from tests.conftest import CASES
-from wcsph_spim.case.loader import CaseError, load_case
+from wcsph_spim.case.loader import load_case
 from wcsph_spim.cli import app
+from wcsph_spim.errors import CaseError
 
 SHIPPED = sorted(CASES.glob("*.yaml"))
 SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

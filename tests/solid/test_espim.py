@@ -7,8 +7,9 @@ from scipy.sparse.linalg import spsolve
 
 from wcsph_spim.solid.espim import (Material, edge_smoothing_domains, espim_stiffness, fem_t3_stiffness,
                                     internal_forces)
-from wcsph_spim.solid.mesh import MeshError, TriMesh, plate
+from wcsph_spim.solid.mesh import TriMesh, plate
 from wcsph_spim.solid.solver import ElasticSolid, solve_static
+from wcsph_spim.errors import MeshError
 
 STEEL = Material(density_kg_per_m3=7800.0, youngs_modulus_Pa=2.0e11, poisson_ratio=0.3)
 

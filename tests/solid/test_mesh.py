@@ -2,7 +2,8 @@ import meshio
 import numpy as np
 import pytest
 
-from wcsph_spim.solid.mesh import MeshError, plate, read_mesh
+from wcsph_spim.solid.mesh import plate, read_mesh
+from wcsph_spim.errors import MeshError
 
 
 def test_plate_mesh_has_the_requested_geometry_and_node_sets():

@@ -17,8 +17,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..case.loader import CaseError, load_case
+from ..case.loader import load_case
 from ..io.probes_csv import read_probe_csv
+from ..errors import CaseError
 
 E_ALU = 67.5e9
 BASE_WINDOW_S = 5e-4

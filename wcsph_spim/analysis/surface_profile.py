@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..case.loader import CaseError
 from ..io.probes_csv import read_probe_csv
 from ..io.tables import read_reference_csv
+from ..errors import CaseError
 
 
 Z_MAX = 2.0      # the profile's top, z / (V t): past the spray root of any deadrise above 5 deg

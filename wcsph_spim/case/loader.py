@@ -16,10 +16,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from .schema import Case, case_warnings
-
-
-class CaseError(Exception):
-    """A case file or an override that cannot be used; the message is for the user."""
+from ..errors import CaseError
 
 
 @dataclass(frozen=True)

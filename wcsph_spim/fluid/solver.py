@@ -9,12 +9,13 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..core import FluidParameters, SimulationError
+from ..core import FluidParameters
 from ..state import FluidRates, ParticleState
 from . import equations as eq
 from . import particle_passes as passes
 from .shifting import shifting_displacements
 from .neighbours import CellGrid
+from ..errors import SimulationError
 
 # cells of size h visited 2 around a particle's (5 x 5) instead of 2h and 1 (3 x 3): 25 h^2 of
 # candidates instead of 36 h^2; one evaluation of the dam break 13 % faster at dx = 0.007 (5.82 against

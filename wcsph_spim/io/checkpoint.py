@@ -21,7 +21,7 @@ import h5py
 import numpy as np
 
 from ..bodies.motion import Kinematics
-from ..case.loader import CaseError
+from ..errors import CheckpointError
 
 FILE = "checkpoint.h5"
 FORMAT = "wcsph-spim checkpoint"
@@ -45,10 +45,6 @@ ELASTIC_FIELDS = ("impulse_from_fluid", "impulse_received", "fluid_load")
 CSV_FIELDS = ("rows",)
 RECORDER_FIELDS = ("_next",)
 WRITER_FIELDS = ("times",)                     # a particle writer also its particle count n
-
-
-class CheckpointError(CaseError):
-    """A checkpoint that cannot be used; the message names the file and what is wrong with it."""
 
 
 def checkpointed(loop) -> list[tuple[str, object, tuple[str, ...]]]:

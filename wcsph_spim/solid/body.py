@@ -10,8 +10,9 @@ import numpy as np
 
 from ..case.solid_schema import PointLoad, PressureLoad, Solid
 from .espim import Material
-from .mesh import MeshError, TriMesh, plate, read_mesh, wedge_plates
+from .mesh import TriMesh, plate, read_mesh, wedge_plates
 from .solver import ElasticSolid
+from ..errors import MeshError
 
 
 def build_mesh(solid: Solid, dx: float, case_dir: Path | None) -> TriMesh:

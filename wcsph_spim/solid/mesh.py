@@ -14,10 +14,7 @@ from pathlib import Path
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
-
-
-class MeshError(ValueError):
-    """A mesh the solid solver cannot use; the message names the element or file."""
+from ..errors import MeshError
 
 
 @dataclass

@@ -23,14 +23,7 @@ from scipy.sparse.linalg import eigsh
 from .espim import (Material, SmoothingDomains, domain_von_mises, edge_smoothing_domains, espim_stiffness,
                     internal_forces, lumped_masses, tangent_stiffness)
 from .mesh import TriMesh
-
-
-class SolidStepError(RuntimeError):
-    """A solid step that cannot be taken (dt above the stable limit, inverted element)."""
-
-    def __init__(self, cause: str, message: str):
-        super().__init__(message)
-        self.cause = cause
+from ..errors import SolidStepError
 
 
 @dataclass

@@ -7,10 +7,11 @@ dry_solid gives the case's own ES-PIM solid the theory's pressure (a check of th
 numpy and scipy only.
 """
 
-from .case_theory import NoTheory, TheoryResult, theory_for_case
-from .model import Solution, WagnerBreakdown, solve
+from .case_theory import TheoryResult, theory_for_case
+from .model import Solution, solve
 from .modes import Strip, dry_modes
 from .operators import OneSidedPanel, SymmetricWedge
+from ...errors import NoTheory, WagnerBreakdown
 
 __all__ = ["NoTheory", "OneSidedPanel", "Solution", "Strip", "SymmetricWedge", "TheoryResult", "WagnerBreakdown",
            "dry_modes", "solve", "theory_for_case"]

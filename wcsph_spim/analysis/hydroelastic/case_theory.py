@@ -26,10 +26,7 @@ from .load_forms import gw_load_correction
 from .model import Solution, default_step_s, solve
 from .modes import Strip, dry_modes
 from .operators import OneSidedPanel, SymmetricWedge
-
-
-class NoTheory(Exception):
-    """The case has no body a theory here describes."""
+from ...errors import NoTheory
 
 
 @dataclass

@@ -16,10 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .operators import SymmetricWedge, Tabulated
-
-
-class WagnerBreakdown(Exception):
-    """The deformed surface no longer gives a unique, expanding contact point (E22 / E38)."""
+from ...errors import WagnerBreakdown
 
 
 @dataclass
