@@ -21,6 +21,7 @@ from scipy.spatial import cKDTree
 from .fluid import split_merge
 from .resolution import ResolutionMap
 from .state import ParticleState
+from .core import Checkpointed
 
 MERGE_REACH = 1.6          # a group's members lie within 1.6 s of its first (a 2 x 2 block: s, s, 1.41 s)
 SPLIT_CLEARANCE = 0.6      # daughters (spacing s/2) at least 0.6 s/2 from the water that stays
@@ -28,7 +29,9 @@ MERGE_CLEARANCE = 1.0      # a merged particle at least s (its members' spacing)
 
 
 @dataclass
-class SplitMerge:
+class SplitMerge(Checkpointed):
+    CHECKPOINT_FIELDS = ('next_ident', 'splits', 'merges', 'max_mass_change', 'max_momentum_change')
+
     resolution_map: ResolutionMap    # where the boxes are now
     interval_steps: int
     next_ident: int                  # the number the next new particle gets

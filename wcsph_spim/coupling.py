@@ -27,6 +27,7 @@ from .fluid.neighbours import BASE, CX_LO, CY_LO, NWX, NWY, lattice_cell
 from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
 from .state import ParticleState
+from .core import Checkpointed
 
 
 def node_dummy_volumes(mesh: TriMesh, spacing: float) -> np.ndarray:
@@ -116,10 +117,12 @@ def face_node_normals(positions: np.ndarray, segments: np.ndarray, nodes: np.nda
 
 
 @dataclass
-class ElasticBody:
+class ElasticBody(Checkpointed):
     """A solid in the water: its nodes are dummy particles start .. start+n_nodes-1 of group `group`;
     behind a dry face, `dry_layers` rows of ghost dummies follow each face node along its deformed
     outward normal (start+n_nodes .. stop-1), and their fluid forces go to their host node."""
+
+    CHECKPOINT_FIELDS = ('impulse_from_fluid', 'impulse_received', 'fluid_load')
 
     body: SolidBody
     group: int

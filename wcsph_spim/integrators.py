@@ -26,11 +26,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from .core import Checkpointed
 
 
 @dataclass
-class Systems:
+class Systems(Checkpointed):
     """The fluid, its rigid bodies, the elastic solids coupled to it and the solids alone."""
+
+    CHECKPOINT_FIELDS = ('rates_current', 'group_impulse')
 
     fluid: object | None                               # FluidSolver
     bodies: list = field(default_factory=list)         # RigidBody

@@ -18,6 +18,7 @@ from .fluid.solver import FluidSolver
 from .resolution import ResolutionMap
 from .scene import Scene
 from .errors import MeshError
+from .core import Checkpointed
 
 
 @dataclass
@@ -330,6 +331,10 @@ class ProbeRecorder:
         self.columns = ["time_s"] + column_order
         sink.start(self.columns)
 
+    def checkpointed_parts(self, name: str) -> list:
+        """What of this recorder a checkpoint holds: its sink's row count."""
+        return [(f"{name}_csv", self.sink)]
+
     def sample(self, t_s: float, loop) -> None:
         values = []
         for probe in self.probes:
@@ -337,8 +342,10 @@ class ProbeRecorder:
         self.sink.write([t_s - self.time_offset_s] + [values[i] for i in self._order])
 
 
-class FieldRecorder:
+class FieldRecorder(Checkpointed):
     """Writes a frame every `interval_s` of simulated time; `frame(loop)` picks what to write."""
+
+    CHECKPOINT_FIELDS = ('_next',)
 
     def __init__(self, writer, interval_s: float, time_offset_s: float = 0.0, frame=None):
         self.writer = writer
@@ -346,6 +353,10 @@ class FieldRecorder:
         self.interval_s = interval_s
         self.time_offset_s = time_offset_s
         self._next = 0.0
+
+    def checkpointed_parts(self, name: str) -> list:
+        """What of this recorder a checkpoint holds: its next frame time, and its writer's frames."""
+        return [(name, self), (f"{name}_writer", self.writer)]
 
     def sample(self, t_s: float, loop) -> None:
         if t_s >= self._next - 1e-12 * max(1.0, t_s):

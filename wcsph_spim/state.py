@@ -9,10 +9,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from .core import Checkpointed
 
 
 @dataclass
-class ParticleState:
+class ParticleState(Checkpointed):
+    CHECKPOINT_FIELDS = ('x', 'y', 'vx', 'vy', 'rho', 'p', 'mass', 'h', 'ident', 'group', 'dummy_ax', 'dummy_ay')
+
     x: np.ndarray          # position x [m]
     y: np.ndarray          # position y [m]
     vx: np.ndarray         # velocity x [m/s]
@@ -57,8 +60,10 @@ class ParticleState:
 
 
 @dataclass
-class FluidRates:
+class FluidRates(Checkpointed):
     """Rates and per-evaluation fields of the fluid, reused every evaluation."""
+
+    CHECKPOINT_FIELDS = ('ax', 'ay', 'drho', 'kernel_sum', 'free_surface', 'group_accel')
 
     ax: np.ndarray
     ay: np.ndarray

@@ -20,6 +20,7 @@ import numpy as np
 from .fluid.solver import FluidSolver
 from .integrators import PredictEvaluateCorrect, Systems
 from .errors import Interrupted, SimulationError
+from .core import Checkpointed
 
 
 class Observer(Protocol):
@@ -27,7 +28,9 @@ class Observer(Protocol):
 
 
 @dataclass
-class LoopStats:
+class LoopStats(Checkpointed):
+    CHECKPOINT_FIELDS = ('steps', 'dt_min_s', 'dt_max_s', 'max_density_deviation', 'max_density_deviation_all', 'max_penetrations', 'min_jacobian', 'max_solid_substeps', 'wall_time_s', 't_s')
+
     steps: int = 0
     dt_min_s: float = math.inf
     dt_max_s: float = 0.0
@@ -41,7 +44,9 @@ class LoopStats:
 
 
 @dataclass
-class TimeLoop:
+class TimeLoop(Checkpointed):
+    CHECKPOINT_FIELDS = ('step', 'n_samples', 'next_sample')
+
     solver: FluidSolver | None
     end_time_s: float
     cfl: float
@@ -137,6 +142,24 @@ class TimeLoop:
     def _sample(self) -> None:
         for obs in self.observers:
             obs.sample(self.stats.t_s, self)
+
+    def checkpointed_parts(self) -> list:
+        """(stable name, object) of everything whose state makes up the run, each a `Checkpointed`;
+        the names are the checkpoint file's groups."""
+        out = [("loop", self), ("systems", self.systems), ("stats", self.stats)]
+        if self.solver is not None:
+            out += [("fluid", self.solver), ("particles", self.solver.state), ("rates", self.solver.rates)]
+        if self.adaptivity is not None:
+            out.append(("adaptivity", self.adaptivity))
+        out += [(f"body{i}_motion", body.motion) for i, body in enumerate(self.bodies)]
+        out += [(f"solid{i}", solid.solver) for i, solid in enumerate(self.solids)]
+        for i, e in enumerate(self.elastic):
+            out += [(f"elastic{i}", e), (f"elastic{i}_solid", e.body.solver)]
+        for i, obs in enumerate(self.observers):
+            parts = getattr(obs, "checkpointed_parts", None)     # a probe recorder or a field recorder
+            if parts is not None:
+                out += parts(f"observer{i}")
+        return out
 
     def run(self, resume: bool = False) -> LoopStats:
         """From t = 0, or (resume) from the state a checkpoint restored into this loop."""

@@ -8,9 +8,11 @@ Stage protocol, matching the fluid's Monaghan (1989) predictor-corrector:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import astuple, dataclass, field
 
 import numpy as np
+
+from ..core import Checkpointed
 
 
 @dataclass
@@ -23,8 +25,22 @@ class Kinematics:
     ay: float = 0.0
 
 
+class KinematicsState(Checkpointed):
+    """A motion's checkpointed state is its present kinematics (free fall's also its level n), each
+    stored as the 6-vector (x, y, vx, vy, ax, ay)."""
+
+    CHECKPOINT_FIELDS = ("now",)
+
+    def checkpoint_state(self) -> dict:
+        return {name: np.array(astuple(getattr(self, name))) for name in self.CHECKPOINT_FIELDS}
+
+    def restore_state(self, values: dict) -> None:
+        for name, value in values.items():
+            setattr(self, name, Kinematics(*(float(v) for v in value)))
+
+
 @dataclass
-class ConstantVelocity:
+class ConstantVelocity(KinematicsState):
     x0: float
     y0: float
     vx: float
@@ -50,7 +66,7 @@ class ConstantVelocity:
 
 
 @dataclass
-class VelocityHistory:
+class VelocityHistory(KinematicsState):
     """v(t) interpolated linearly in a table; x(t) its exact integral; a(t) its slope."""
 
     x0: float
@@ -104,8 +120,10 @@ class VelocityHistory:
 
 
 @dataclass
-class FreeFallHeave:
+class FreeFallHeave(KinematicsState):
     """M dV/dt = F_y - M g (heave only), integrated with the fluid's predictor-corrector."""
+
+    CHECKPOINT_FIELDS = ("now", "_n")
 
     x0: float
     y0: float

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..core import FluidParameters
+from ..core import Checkpointed, FluidParameters
 from ..state import FluidRates, ParticleState
 from . import equations as eq
 from . import particle_passes as passes
@@ -23,7 +23,9 @@ from ..errors import SimulationError
 CELL_REACH = 2
 
 
-class FluidSolver:
+class FluidSolver(Checkpointed):
+    CHECKPOINT_FIELDS = ('evaluations', '_kernel_sum_ready')
+
     def __init__(self, params: FluidParameters, state: ParticleState, n_groups: int,
                  domain: tuple[float, float, float, float], solid_boxes: np.ndarray,
                  h_range_m: tuple[float, float] | None = None):

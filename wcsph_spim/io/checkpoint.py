@@ -20,61 +20,19 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from ..bodies.motion import Kinematics
 from ..errors import CheckpointError
 
 FILE = "checkpoint.h5"
 FORMAT = "wcsph-spim checkpoint"
 VERSION = 3          # 2: particles carry their smoothing length h and start number (ident); 3: split and merge
 
-# the state that matters, per kind of object; everything else is rebuilt from the case or
-# recomputed by the next step (the level-n copy, the neighbour pack, the cell list)
-LOOP_FIELDS = ("step", "n_samples", "next_sample")
-SYSTEMS_FIELDS = ("rates_current", "group_impulse")
-STATS_FIELDS = ("steps", "dt_min_s", "dt_max_s", "max_density_deviation", "max_density_deviation_all",
-                "max_penetrations", "min_jacobian", "max_solid_substeps", "wall_time_s", "t_s")
-FLUID_FIELDS = ("evaluations", "_kernel_sum_ready")
-PARTICLE_FIELDS = ("x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident", "group", "dummy_ax", "dummy_ay")
-RATE_FIELDS = ("ax", "ay", "drho", "kernel_sum", "free_surface", "group_accel")   # an integrator may reuse them
-MOTION_FIELDS = ("now",)                       # a body's kinematics; free fall also its level n
-FREE_FALL_FIELDS = ("now", "_n")
-SOLID_FIELDS = ("u", "v", "f_int", "t", "_started", "substeps_last", "external_work", "support_work",
-                "strain_energy")
-ADAPTIVITY_FIELDS = ("next_ident", "splits", "merges", "max_mass_change", "max_momentum_change")
-ELASTIC_FIELDS = ("impulse_from_fluid", "impulse_received", "fluid_load")
-CSV_FIELDS = ("rows",)
-RECORDER_FIELDS = ("_next",)
-WRITER_FIELDS = ("times",)                     # a particle writer also its particle count n
-
-
-def checkpointed(loop) -> list[tuple[str, object, tuple[str, ...]]]:
-    """(stable name, object, its fields) of everything whose state makes up the run."""
-    out = [("loop", loop, LOOP_FIELDS), ("systems", loop.systems, SYSTEMS_FIELDS), ("stats", loop.stats, STATS_FIELDS)]
-    if loop.solver is not None:
-        s = loop.solver
-        out += [("fluid", s, FLUID_FIELDS), ("particles", s.state, PARTICLE_FIELDS), ("rates", s.rates, RATE_FIELDS)]
-    if loop.adaptivity is not None:
-        out.append(("adaptivity", loop.adaptivity, ADAPTIVITY_FIELDS))
-    for i, body in enumerate(loop.bodies):
-        fields = FREE_FALL_FIELDS if hasattr(body.motion, "_n") else MOTION_FIELDS
-        out.append((f"body{i}_motion", body.motion, fields))
-    for i, solid in enumerate(loop.solids):
-        out.append((f"solid{i}", solid.solver, SOLID_FIELDS))
-    for i, e in enumerate(loop.elastic):
-        out += [(f"elastic{i}", e, ELASTIC_FIELDS), (f"elastic{i}_solid", e.body.solver, SOLID_FIELDS)]
-    for i, obs in enumerate(loop.observers):
-        if hasattr(obs, "sink"):
-            out.append((f"observer{i}_csv", obs.sink, CSV_FIELDS))
-        if hasattr(obs, "writer"):
-            writer_fields = WRITER_FIELDS + (("n",) if hasattr(obs.writer, "n") else ())
-            out += [(f"observer{i}", obs, RECORDER_FIELDS), (f"observer{i}_writer", obs.writer, writer_fields)]
-    return out
+# What is stored is what each object's `checkpoint_state()` gives (core.Checkpointed), under the
+# names of `TimeLoop.checkpointed_parts()`; everything else is rebuilt from the case or recomputed by
+# the next step (the level-n copy, the neighbour pack, the cell list).
 
 
 def _stored(value):
-    """A field as HDF5 stores it: arrays as they are, kinematics as a 6-vector, lists as arrays."""
-    if isinstance(value, Kinematics):
-        return np.array([value.x, value.y, value.vx, value.vy, value.ax, value.ay])
+    """A field as HDF5 stores it: arrays and numbers as they are, lists as float arrays."""
     if isinstance(value, list):
         return np.asarray(value, dtype=np.float64)
     return value
@@ -88,10 +46,10 @@ def write_checkpoint(run_dir: Path, loop, meta: dict) -> Path:
         h5.attrs["format"] = FORMAT
         h5.attrs["version"] = VERSION
         h5.attrs["meta"] = json.dumps(meta)
-        for name, obj, fields in checkpointed(loop):
+        for name, obj in loop.checkpointed_parts():
             g = h5.create_group(name)
-            for field in fields:
-                g.create_dataset(field, data=_stored(getattr(obj, field)))
+            for field, value in obj.checkpoint_state().items():
+                g.create_dataset(field, data=_stored(value))
     with open(tmp, "rb+") as fh:
         os.fsync(fh.fileno())
     os.replace(tmp, path)
@@ -126,10 +84,6 @@ def _restored(path: Path, where: str, current, saved):
             raise CheckpointError(f"{path}: {where} is {got} where this scene has "
                                   f"{current.dtype}{list(current.shape)}: the checkpoint does not fit the case")
         return saved
-    if isinstance(current, Kinematics):
-        if np.shape(saved) != (6,):
-            raise CheckpointError(f"{path}: {where} is not a body's kinematics (6 numbers)")
-        return Kinematics(*(float(v) for v in saved))
     if isinstance(current, list):
         return [float(v) for v in np.atleast_1d(saved)]
     if np.ndim(saved) != 0:
@@ -150,19 +104,16 @@ def restore_loop(loop, payload: dict, path: Path) -> None:
         if saved_fluid != s.n_fluid:
             placeholder = {name: np.zeros(saved_fluid, getattr(s, name).dtype) for name in s.FLUID_FIELDS}
             loop.replace_fluid(placeholder, np.zeros(saved_fluid))
-    entries = checkpointed(loop)
-    extra = sorted(set(state) - {name for name, _, _ in entries})
+    entries = loop.checkpointed_parts()
+    extra = sorted(set(state) - {name for name, _ in entries})
     if extra:
         raise CheckpointError(f"{path}: objects {extra} are not in this scene: the checkpoint does not fit the case")
-    for name, obj, fields in entries:
+    for name, obj in entries:
         if name not in state:
             raise CheckpointError(f"{path}: no '{name}' state: the checkpoint does not fit the case")
-        for field in fields:
+        values = {}
+        for field, current in obj.checkpoint_state().items():
             if field not in state[name]:
                 raise CheckpointError(f"{path}: '{name}' has no field '{field}'")
-            current = getattr(obj, field)
-            value = _restored(path, f"{name}.{field}", current, state[name][field])
-            if isinstance(current, np.ndarray):
-                np.copyto(current, value)
-            else:
-                setattr(obj, field, value)
+            values[field] = _restored(path, f"{name}.{field}", current, state[name][field])
+        obj.restore_state(values)

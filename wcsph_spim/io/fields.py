@@ -14,6 +14,7 @@ import numpy as np
 
 from ..state import ParticleState
 from .atomic import write_text_atomic
+from ..core import Checkpointed
 
 KIND_FLUID = 0
 KIND_DUMMY = 1
@@ -26,8 +27,10 @@ def drop_frames_after(h5_path: Path, keep: int) -> None:
             del h5[name]
 
 
-class ParticleFieldWriter:
+class ParticleFieldWriter(Checkpointed):
     """`resume=True` keeps the file; `reopen` (after a checkpoint restored `times`) drops later frames."""
+
+    CHECKPOINT_FIELDS = ('times', 'n')
 
     def __init__(self, directory: Path, stem: str = "fields", resume: bool = False):
         self.h5_path = directory / f"{stem}.h5"

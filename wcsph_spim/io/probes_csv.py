@@ -4,11 +4,14 @@ flushed row by row so an interrupted run keeps every sample it took."""
 from __future__ import annotations
 
 from pathlib import Path
+from ..core import Checkpointed
 
 
-class ProbeCSV:
+class ProbeCSV(Checkpointed):
     """`resume=True` keeps the file: `start` checks its header, `reopen` (after a checkpoint has
     restored `rows`) cuts it back to those rows and appends from there."""
+
+    CHECKPOINT_FIELDS = ('rows',)
 
     def __init__(self, path: Path, resume: bool = False):
         self.path = path

@@ -11,9 +11,12 @@ import numpy as np
 
 from .atomic import write_text_atomic
 from .fields import drop_frames_after
+from ..core import Checkpointed
 
 
-class SolidFieldWriter:
+class SolidFieldWriter(Checkpointed):
+    CHECKPOINT_FIELDS = ('times',)
+
     def __init__(self, directory: Path, nodes: np.ndarray, triangles: np.ndarray, stem: str = "solid",
                  resume: bool = False):
         self.h5_path = directory / f"{stem}.h5"

@@ -24,10 +24,13 @@ from .espim import (Material, SmoothingDomains, domain_von_mises, edge_smoothing
                     internal_forces, lumped_masses, tangent_stiffness)
 from .mesh import TriMesh
 from ..errors import SolidStepError
+from ..core import Checkpointed
 
 
 @dataclass
-class ElasticSolid:
+class ElasticSolid(Checkpointed):
+    CHECKPOINT_FIELDS = ('u', 'v', 'f_int', 't', '_started', 'substeps_last', 'external_work', 'support_work', 'strain_energy')
+
     mesh: TriMesh
     material: Material
     fixed_nodes: np.ndarray                 # nodes held at the carrier's rigid motion
