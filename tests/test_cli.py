@@ -141,7 +141,7 @@ def test_an_oversized_case_is_refused_with_its_size_before_anything_is_allocated
 
 def test_the_particle_estimate_matches_the_scene_that_is_built(cases_dir):
     from wcsph_spim.case.loader import load_case
-    from wcsph_spim.case.size import estimate_size
+    from wcsph_spim.size import estimate_size
     from wcsph_spim.scene import build_scene
 
     for name, dx in (("dam_break", 0.05), ("zhao_wedge", 0.02), ("scolan_wedge", 0.04), ("stenius_panel", 0.02)):

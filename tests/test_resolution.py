@@ -8,7 +8,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 from wcsph_spim.case.loader import load_case
-from wcsph_spim.case.size import estimate_size
+from wcsph_spim.size import estimate_size
 from wcsph_spim.resolution import Resolution
 from wcsph_spim.runner import _build
 

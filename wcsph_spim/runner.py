@@ -20,7 +20,7 @@ from typing import Callable
 import numpy as np
 
 from . import __version__
-from .analysis.reference import Curve, compare, load_curve
+from .analysis.run_errors import reference_errors, theory_beside_run
 from .analysis.surface_profile import check_similarity_reference, surface_results
 from .case.loader import LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver
@@ -29,14 +29,14 @@ from .io.atomic import write_text_atomic
 from .io.checkpoint import FILE as CHECKPOINT_FILE
 from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint
 from .io.fields import ParticleFieldWriter
-from .io.probes_csv import ProbeCSV, read_probe_csv
+from .io.probes_csv import ProbeCSV
 from .io.solid_fields import SolidFieldWriter
 from .observers import FieldRecorder, ProbeRecorder, build_probes
 from .surface_profiles import build_surface_profiles
 from .adaptivity import SplitMerge
 from .scene import build_scene
 from .timeloop import TimeLoop
-from .errors import CaseError, Interrupted, MeshError, NoTheory, SimulationError
+from .errors import CaseError, Interrupted, MeshError, SimulationError
 
 
 @dataclass
@@ -47,47 +47,6 @@ class RunResult:
     @property
     def completed(self) -> bool:
         return self.summary["status"] == "completed"
-
-
-def reference_errors(loaded: LoadedCase, probes_csv: Path) -> list[dict]:
-    case = loaded.case
-    if not case.references:
-        return []
-    history = read_probe_csv(probes_csv)
-    out = []
-    for ref in case.references:
-        curve = load_curve(loaded.directory / ref.file, ref.label, ref.time_column, ref.value_column,
-                           ref.time_scale_s, ref.value_scale)
-        if ref.window_s is not None:
-            curve = curve.window(*ref.window_s)
-        result = compare(history["time_s"], history[ref.column], curve)
-        out.append({"column": ref.column, **result})
-    return out
-
-
-def theory_beside_run(loaded: LoadedCase, out_dir: Path, end_time_s: float, probes_csv: Path | None) -> tuple[dict, list[dict]]:
-    """The case's theory (HYDROELASTIC.md or rigid-wedge theory) written as theory.csv/json beside
-    the run, and the run's errors against it on the theory's own time range."""
-    from .analysis.hydroelastic import theory_for_case
-
-    try:
-        result = theory_for_case(loaded.case, end_time_s)
-    except NoTheory as exc:
-        return {"available": False, "reason": str(exc)}, []
-    result.write(out_dir)
-    label = result.info.get("label", result.model)
-    errors = []
-    if probes_csv is not None:
-        history = read_probe_csv(probes_csv)
-        t = result.columns["time_s"]
-        for column, values in result.columns.items():
-            if column == "time_s" or column not in history:
-                continue
-            keep = np.isfinite(values)
-            curve = Curve(t[keep], values[keep], label, str(out_dir / "theory.csv"))
-            errors.append({"column": column, "source": "theory", **compare(history["time_s"], history[column], curve)})
-    return {"available": True, "model": result.model, "label": label, "file": "theory.csv",
-            "stop_time_s": result.info.get("stop_time_s"), "stop_reason": result.info.get("stop_reason")}, errors
 
 
 def by_spacing(spacing: np.ndarray) -> dict:

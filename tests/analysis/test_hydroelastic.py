@@ -181,7 +181,7 @@ def test_espim_wedge_under_the_theory_pressure_deflects_as_the_theory_beam():
     # the case-3 solid, dry, given the theory's (outer) pressure: B within 5 % of the theory's
     # Euler-Bernoulli beam (2.6 % relative L2 and -2.4 % at 2.2 ms with 1 us chunks; the continuum's
     # shear is worth 3-4 %, CASES.md). With 20 mm nodes it reads -12.8 % at 2.2 ms.
-    from wcsph_spim.analysis.hydroelastic.dry_solid import dry_wedge_response
+    from tests.analysis.dry_solid import dry_wedge_response
     loaded = load_case(ROOT / "cases" / "scolan_wedge.yaml")
     r = dry_wedge_response(loaded.case, loaded.directory, chunk_s=5e-6, points=4)
     window = (r.theory_t_s >= 0.3e-3) & (r.theory_t_s <= 2.2e-3)
@@ -211,7 +211,7 @@ def test_gw_loading_lowers_b_and_a_zero_correction_changes_nothing(case3):
     assert np.array_equal(plain.a, zero.a)
     gw = solve(ops, V, end_time_s=1.0e-3, dt_s=2e-6, load_correction=gw_load_correction(ops, V, 48))
     arc = 0.5 * ops.modes.span_m
-    # 2.35 against 2.90 mm at 1 ms with the study's settings (scripts/case3_gw_loaded_theory.py)
+    # 2.35 against 2.90 mm at 1 ms with the study's settings (`wcsph-spim theory cases/scolan_wedge.yaml --modal-load gw`)
     assert 0.7 < gw.deflection_m(arc)[-1] / plain.deflection_m(arc)[-1] < 0.9
 
 

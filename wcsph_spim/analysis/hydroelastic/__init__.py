@@ -2,8 +2,7 @@
 an inclined panel entering calm water at constant speed (docs/HYDROELASTIC.md).
 
 modes (dry modes) -> operators (Wagner operators of the wetted interval) -> model (modal momentum
-equations, contact point, RK4) -> case_theory (the model that fits a case, in probe columns);
-dry_solid gives the case's own ES-PIM solid the theory's pressure (a check of the solid alone).
+equations, contact point, RK4) -> case_theory (the model that fits a case, in probe columns).
 numpy and scipy only.
 """
 

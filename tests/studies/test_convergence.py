@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from wcsph_spim.analysis.convergence import observed_order, peak_convergence, richardson
+from wcsph_spim.studies.convergence import observed_order, peak_convergence, richardson
 from wcsph_spim.cli import app
 
 runner = CliRunner()

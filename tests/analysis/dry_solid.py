@@ -1,4 +1,4 @@
-"""The case's own ES-PIM solid, dry, under the hydroelastic theory's pressure.
+"""Test helper: the case's own ES-PIM solid, dry, under the hydroelastic theory's pressure.
 
 The theory's pressure already holds the water's answer to the plate's motion, so a solid given it
 needs no fluid: if our solid then deflects as the theory's beam does, a difference between an SPH
@@ -17,11 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ...case.schema import Case
-from ...coupling import boundary_segments
-from ...solid.body import SolidBody, face_forces
-from .case_theory import elastic_model
-from .load_forms import outer_pressure
+from wcsph_spim.case.schema import Case
+from wcsph_spim.coupling import boundary_segments
+from wcsph_spim.solid.body import SolidBody, face_forces
+from wcsph_spim.analysis.hydroelastic.case_theory import elastic_model
+from wcsph_spim.analysis.hydroelastic.load_forms import outer_pressure
 
 
 @dataclass

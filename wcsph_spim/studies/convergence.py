@@ -18,6 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..case.loader import load_case
+from ..runner import run_case
+
 
 @dataclass(frozen=True)
 class SweepRun:
@@ -70,8 +73,6 @@ def execute(run: SweepRun, threads: int | None = None) -> dict:
     if threads:
         import numba
         numba.set_num_threads(threads)
-    from ..case.loader import load_case
-    from ..runner import run_case
 
     loaded = load_case(run.case_file, run.all_overrides)
     return run_case(loaded, Path(run.folder), overwrite=True).summary   # unfinished: is_done said so

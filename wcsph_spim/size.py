@@ -12,8 +12,9 @@ import math
 import os
 from dataclasses import dataclass
 
-from .geometry_checks import filled_block, whole_cells
-from .schema import Case
+from .case.geometry_checks import filled_block, whole_cells
+from .case.schema import Case
+from .resolution import Resolution
 
 # bytes per particle of a run's arrays: state 7 x 8 + group 4, rates 4 x 8 + flag, the predictor's
 # level-n copy 5 x 8, the neighbour pack 8 x 8, cell list 3 x 8, plus the scene's build temporaries
@@ -76,7 +77,6 @@ def estimate_size(case: Case) -> RunSize:
     if case.fluid is None:
         return RunSize(fluid=0, dummy=0, solid_nodes=nodes, groups=0)
     if d.refinement:                 # the graded lattice, counted coarse cell by coarse cell
-        from ..resolution import Resolution
         resolution = Resolution.build(dx, d.smoothing_length_ratio, d.refinement)
         fluid = sum(sum(resolution.counts(*filled_block(b, dx)).values()) for b in case.fluid.blocks)
     else:

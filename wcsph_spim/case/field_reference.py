@@ -1,7 +1,5 @@
-"""Print the case-file reference (every field, unit, default and range) as markdown, from the schema.
-
-    .venv/bin/python scripts/case_reference.py > docs/case_reference.md
-"""
+"""The case-file reference (every field, its meaning and unit, default and allowed range) as markdown,
+from the schema itself: `wcsph-spim cases --fields > docs/case_reference.md` (a test checks the page)."""
 
 from __future__ import annotations
 
@@ -11,7 +9,7 @@ import annotated_types as at
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from wcsph_spim.case.schema import Case
+from .schema import Case
 
 
 def models_in(annotation) -> list[type[BaseModel]]:
@@ -53,14 +51,9 @@ def walk(model: type[BaseModel], prefix: str, rows: list, seen: set) -> None:
             walk(sub, label + ".", rows, seen)
 
 
-def main() -> None:
+def field_reference_markdown() -> str:
     rows: list = []
     walk(Case, "", rows, set())
-    print("| field | meaning [unit] | default | allowed |")
-    print("|---|---|---|---|")
-    for path, desc, default, rng in rows:
-        print(f"| `{path}` | {desc} | {default} | {rng} |")
-
-
-if __name__ == "__main__":
-    main()
+    lines = ["| field | meaning [unit] | default | allowed |", "|---|---|---|---|"]
+    lines += [f"| `{path}` | {desc} | {default} | {rng} |" for path, desc, default, rng in rows]
+    return "\n".join(lines) + "\n"

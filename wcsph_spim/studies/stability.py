@@ -20,6 +20,7 @@ import yaml
 from ..case.loader import load_case
 from ..io.probes_csv import read_probe_csv
 from ..errors import CaseError
+from ..runner import run_case
 
 E_ALU = 67.5e9
 BASE_WINDOW_S = 5e-4
@@ -143,8 +144,6 @@ def _window_mean(history: dict, column: str, start: float, end: float) -> float:
 
 
 def run_scenario(sc: Scenario, cases_dir: Path, out_dir: Path) -> dict:
-    from ..runner import run_case
-
     row = {"scenario": sc.name, "change": sc.change}
     started = time.perf_counter()
     try:
