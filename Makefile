@@ -1,7 +1,7 @@
 # Set-up on a fresh machine needs only Python >= 3.10 with venv and pip.
 #   make run    create .venv if missing, install, run a case (CASE=..., ARGS=...), replacing
 #               its earlier run in runs/<case name>/ (the command itself refuses to without --overwrite)
-#   make test   create .venv if missing, install, run the fast test suite
+#   make test   create .venv if missing, install, check the import layers (pyproject.toml), run the fast test suite
 #   make validate   the slow validation runs (figures in VALIDATION.md)
 PYTHON ?= python3
 VENV   := .venv
@@ -35,6 +35,7 @@ run: $(STAMP) $(NUMBA_STAMP)
 	$(BIN)/wcsph-spim run $(CASE) --overwrite $(ARGS)
 
 test: $(STAMP) $(NUMBA_STAMP)
+	$(BIN)/lint-imports --no-cache
 	$(BIN)/python -m pytest -q
 
 validate: $(STAMP) $(NUMBA_STAMP)

@@ -206,3 +206,30 @@ def test_a_damaged_or_foreign_checkpoint_is_refused_with_exit_2_naming_the_file(
     assert "checkpoint.h5" in text and says in text and "Traceback" not in text
     after = {p.name: p.read_bytes() for p in run_dir.iterdir() if p.name != "checkpoint.h5"}
     assert after == before                                   # nothing rewritten
+
+
+def test_checkpoint_holds_each_state_objects_own_fields_in_the_version_3_layout(tmp_path):
+    """The groups and fields of a checkpoint are what each object's CHECKPOINT_FIELDS name
+    (core.Checkpointed), in the layout checkpoint version 3 has always had: an elastic wedge with
+    probes and fields, so every kind of part is there."""
+    run_case(load_case(WEDGE, ["discretisation.dx_m=0.05", "time.end_time_s=0.0002",
+                                "output.field_interval_s=0.0001"]), tmp_path)
+    state = final_state(tmp_path)
+    layout = {name: sorted(fields) for name, fields in state.items()}
+    expected = {
+        "loop": ["n_samples", "next_sample", "step"],
+        "systems": ["group_impulse", "rates_current"],
+        "stats": sorted(["steps", "dt_min_s", "dt_max_s", "max_density_deviation", "max_density_deviation_all",
+                         "max_penetrations", "min_jacobian", "max_solid_substeps", "wall_time_s", "t_s"]),
+        "fluid": ["_kernel_sum_ready", "evaluations"],
+        "particles": sorted(["x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident", "group", "dummy_ax", "dummy_ay"]),
+        "rates": sorted(["ax", "ay", "drho", "kernel_sum", "free_surface", "group_accel"]),
+        "elastic0": ["fluid_load", "impulse_from_fluid", "impulse_received"],
+        "elastic0_solid": sorted(["u", "v", "f_int", "t", "_started", "substeps_last", "external_work",
+                                  "support_work", "strain_energy"]),
+    }
+    for name, fields in expected.items():
+        assert layout.pop(name) == fields, name
+    for name, fields in layout.items():          # the observers: probe CSVs, field recorders, writers
+        assert fields in (["rows"], ["_next"], ["n", "times"], ["times"]), (name, fields)
+    assert any(f == ["rows"] for f in layout.values()) and any(f == ["n", "times"] for f in layout.values())
