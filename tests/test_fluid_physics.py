@@ -19,7 +19,7 @@ PEC_SETTLING = bar_not_met(
     "0.05): the settling of this event is dt-sensitive and PEC damps it more slowly (VALIDATION.md, integrators)")
 SHIFTING_COARSE_TANK = bar_not_met(
     "with fluid.shifting the probe 0.25 m under the surface reads +3.9 % of rho g depth at dx 0.05 (bar 2 %); "
-    "at dx 0.02 every probe is within 2 % (VALIDATION.md, wall pressure: particle shifting)")
+    "at dx 0.02 every probe is within 2 % (NUMERICS-notes D5)")
 
 
 @pytest.fixture(scope="module", params=["predict_evaluate_correct", "predictor_corrector",
@@ -84,3 +84,13 @@ def test_dam_break_front_follows_koshizuka_oka(tmp_path):
     assert relative.max() < 0.10, relative
     # the summary computes the same comparison from the case's own reference entry
     assert result.summary["errors"][0]["relative_l2"] < 0.10
+
+
+def test_shifting_strength_is_its_own_not_the_time_steps_cfl(cases_dir):
+    from wcsph_spim.case.loader import load_case
+    from wcsph_spim.scene import fluid_parameters
+
+    base = ["fluid.shifting={}", "time.cfl=0.1"]
+    assert fluid_parameters(load_case(cases_dir / "hydrostatic_tank.yaml", base).case).shift_cfl == 0.25
+    own = load_case(cases_dir / "hydrostatic_tank.yaml", base + ["fluid.shifting.cfl=0.4"]).case
+    assert fluid_parameters(own).shift_cfl == 0.4

@@ -72,3 +72,24 @@ def test_rate_evaluations_per_step(integrator):
     _, _, steps, evaluations = oscillators(1 / 100, integrator)
     expected = 1 + steps if integrator == "predict_evaluate_correct" else 2 * steps + 1
     assert evaluations == expected
+
+
+def test_the_time_loop_runs_on_one_blas_thread_even_when_numpy_was_imported_first():
+    """The package's one-BLAS-thread setting reaches a BLAS numpy loaded before the package did (the
+    environment variable alone does not): checked in a fresh process, numpy imported first."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy, threadpoolctl\n"
+        "before = max(i['num_threads'] for i in threadpoolctl.threadpool_info() if i['user_api'] == 'blas')\n"
+        "from wcsph_spim.runner import blas_threads\n"
+        "with blas_threads():\n"
+        "    inside = max(i['num_threads'] for i in threadpoolctl.threadpool_info() if i['user_api'] == 'blas')\n"
+        "print(before, inside)\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS")}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True).stdout
+    before, inside = (int(v) for v in out.split())
+    assert inside == 1
+    assert before > 1 or os.cpu_count() == 1       # numpy first: the variable alone would leave it at the default

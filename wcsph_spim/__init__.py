@@ -5,7 +5,8 @@ import os as _os
 # numba's threads do this package's parallel work; BLAS threads that a library call wakes (a dot
 # product over 10^4 or more entries) stay spinning for a while and take the cores from numba's:
 # case 3 with 8,330 solid nodes ran every numba kernel 2-20 x slower (BENCHMARKS.md). One BLAS
-# thread unless the user asks otherwise; effective when this package is imported before numpy.
+# thread unless the user asks otherwise: set here for a BLAS not yet loaded, and held by
+# runner.blas_threads() around the time loop for one numpy loaded before this package.
 for _name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     _os.environ.setdefault(_name, "1")
 

@@ -8,6 +8,7 @@ a last frame and records status and cause in the summary.
 from __future__ import annotations
 
 import json
+import os
 import platform
 import signal
 import threading
@@ -238,11 +239,23 @@ def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Pat
     return loop
 
 
+@contextmanager
+def blas_threads():
+    """BLAS threads for the time loop: OPENBLAS_NUM_THREADS (the package sets 1 unless the user set
+    it) whether or not numpy was imported before the package, when setting the variable no longer
+    reaches an already loaded BLAS. A BLAS call's spinning threads took both cores from numba's and
+    ran every kernel 2-20 x slower (BENCHMARKS.md, "Fluid evaluation")."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=int(os.environ.get("OPENBLAS_NUM_THREADS", "1")), user_api="blas"):
+        yield
+
+
 def _execute(loop: TimeLoop, outputs: Outputs, offset: float, out_dir: Path, resume: bool):
     """Run the loop; (status, cause, message). A guard's stop writes the offending state as a last frame."""
     status, cause, message = "completed", None, None
     try:
-        with _stop_on_signals(loop):
+        with _stop_on_signals(loop), blas_threads():
             loop.run(resume=resume)
     except Interrupted as exc:
         status, cause = "interrupted", "signal"

@@ -121,7 +121,7 @@ def fluid_parameters(case: Case) -> FluidParameters:
         alpha=f.artificial_viscosity_alpha, delta=diffusion.delta if diffusion else 0.0,
         hydrostatic_correction=bool(diffusion and diffusion.hydrostatic_correction),
         surface_threshold=f.free_surface_threshold if f.free_surface_threshold is not None else 0.0,
-        **({} if f.shifting is None else dict(shift_cfl=case.time.cfl, shift_r=f.shifting.r,
+        **({} if f.shifting is None else dict(shift_cfl=f.shifting.cfl, shift_r=f.shifting.r,
                                               shift_exponent=f.shifting.exponent,
                                               shift_interior=f.shifting.interior_kernel_sum)))
 

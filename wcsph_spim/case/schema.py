@@ -53,11 +53,13 @@ class DensityDiffusion(Strict):
 
 class Shifting(Strict):
     """Particle shifting of delta-plus-SPH (Sun et al. 2017): after every step each particle moves by
-    dr = -CFL Ma (2h)^2 sum_b [1 + R (W_ab / W(dx))^n] grad_a W_ab V_b (CFL the case's, Ma = max|v|/c0),
+    dr = -CFL Ma (2h)^2 sum_b [1 + R (W_ab / W(dx))^n] grad_a W_ab V_b (CFL `cfl`, Ma = max|v|/c0),
     the density and velocity carried with it to first order; beside a wall and near the free surface
     only along them, on the free surface not at all (docs/NUMERICS-notes.md item 13). Off by default:
     on case 3 it lowers the keel pressure by 15-20 % and doubles the run time (VALIDATION.md)."""
 
+    cfl: float = Field(0.25, description="the shift's CFL factor of Sun et al. (2017) [-]; its own, so that "
+                       "changing the time step's time.cfl leaves the shift as it was", gt=0.0, le=1.0)
     r: float = Field(0.2, description="anti-clustering coefficient R [-]", ge=0.0, le=1.0)
     exponent: int = Field(4, description="anti-clustering exponent n [-]", ge=1, le=8)
     interior_kernel_sum: float = Field(

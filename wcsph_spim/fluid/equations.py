@@ -20,7 +20,7 @@ same pass.
 import numpy as np
 from numba import njit, prange
 
-from .kernel import NORM_2D, wendland_w
+from .kernel import NORM_2D, wendland_norms, wendland_pair, wendland_w
 from .neighbours import BASE, CY_LO, NWX, NWY, lattice_cell, level_reach, level_window
 
 
@@ -221,8 +221,7 @@ def _pair_rates_window(ka, k_first, cy, y_hi, x_lo, x_hi, base, nwx, row_tie, hh
     r2max = 4.0 * hh * hh                          # one h for the window: the pair constants, hoisted
     eps = 0.01 * hh * hh
     inv_h = 1.0 / hh
-    w_norm = NORM_2D / (hh * hh)                   # W = w_norm t^4 (2q + 1), t = 1 - q/2
-    grad_norm = -5.0 * NORM_2D / (hh * hh * hh * hh)   # grad_a W = grad_norm t^3 r_ab
+    w_norm, grad_norm = wendland_norms(hh)         # W = w_norm t^4 (2q + 1), grad_a W = grad_norm t^3 r_ab
     viscosity = alpha * hh * c0
     diffusion = delta * hh * c0
     acc_x = 0.0
@@ -245,11 +244,7 @@ def _pair_rates_window(ka, k_first, cy, y_hi, x_lo, x_hi, base, nwx, row_tie, hh
             r2 = dx * dx + dy * dy
             if r2 >= r2max or r2 == 0.0:
                 continue
-            q = np.sqrt(r2) * inv_h                        # Wendland C2 (kernel.py), fused: r < 2h here
-            t = 1.0 - 0.5 * q
-            t3 = t * t * t
-            w_ab = w_norm * t3 * t * (2.0 * q + 1.0)
-            f = grad_norm * t3
+            w_ab, f = wendland_pair(np.sqrt(r2) * inv_h, w_norm, grad_norm)   # Wendland C2; r < 2h here
             gwx = f * dx                                   # grad_a W_ab = -grad_b W_ba
             gwy = f * dy
             dvx = vx_a - pack[kb, 2]

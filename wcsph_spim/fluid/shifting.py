@@ -4,7 +4,7 @@
 import numpy as np
 from numba import njit, prange
 
-from .kernel import NORM_2D, wendland_w
+from .kernel import wendland_norms, wendland_pair, wendland_w
 from .neighbours import level_window
 
 
@@ -26,7 +26,7 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
     water, so that a shifted particle takes the field of the place it moves to."""
     r2max = 4.0 * h * h
     inv_h = 1.0 / h
-    grad_norm = -5.0 * NORM_2D / (h * h * h * h)
+    w_norm, grad_norm = wendland_norms(h)
     w_ref = wendland_w(dx0, h)
     scale = -strength * 4.0 * h * h
     for a in prange(n_fluid):
@@ -59,11 +59,9 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
                     r2 = ddx * ddx + ddy * ddy
                     if r2 >= r2max or r2 == 0.0:
                         continue
-                    q = np.sqrt(r2) * inv_h
-                    t = 1.0 - 0.5 * q
-                    vol = mass[b] / rho[b]
-                    g = grad_norm * t * t * t * vol
-                    w_ratio = NORM_2D / (h * h) * t * t * t * t * (2.0 * q + 1.0) / w_ref
+                    w_ab, f_ab = wendland_pair(np.sqrt(r2) * inv_h, w_norm, grad_norm)
+                    g = f_ab * (mass[b] / rho[b])
+                    w_ratio = w_ab / w_ref
                     nx += g * ddx
                     ny += g * ddy
                     if b >= n_fluid:         # a wall: its part of the kernel gradient gives its normal

@@ -186,8 +186,3 @@ def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = 
     return Solution(ops=ops, speed_m_per_s=V, t_s=np.array(rows_t), c_m=np.array(rows_c), a=np.array(rows_a),
                     momentum=np.array(rows_P), frozen=np.array(rows_f), dt_s=dt, stop_time_s=t,
                     stop_reason=reason, min_margin=min_margin, wetting_time_s=wet_time)
-
-
-def wagner_contact_rigid(ops: SymmetricWedge, speed_m_per_s: float, t_s: np.ndarray) -> np.ndarray:
-    """Rigid-body contact half-width: (pi/2) V t cot b (wedge), (4/3) V t cot b (panel)."""
-    return ops.wagner_t_factor / ops.wagner_c_factor * speed_m_per_s * np.asarray(t_s) / math.tan(ops.beta)
