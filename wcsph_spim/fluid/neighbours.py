@@ -142,37 +142,6 @@ def sort_into_cells(col_of, row_of, level_of, levels_i, n_cells, cell_of, cell_s
             cell_fill[c] += 1
 
 
-@njit(cache=True)
-def count_pairs_within(x, y, radius, col_of, row_of, level_of, levels_i, levels_f, cell_start, sorted_index,
-                       out_i, out_j):
-    """All ordered pairs (i, j), i != j, closer than `radius`, found through the cell lists.
-
-    With out_i.size == 0 only counts; used by tests and diagnostics, not by the solver.
-    """
-    n = x.size
-    r2max = radius * radius
-    k = 0
-    for i in range(n):
-        if col_of[i] < 0:
-            continue
-        for m in range(levels_i.shape[0]):
-            reach = int(np.ceil(radius / levels_f[m, CELL] - 1e-9))
-            y_lo, y_hi, x_lo, x_hi, base, nwx = level_window(col_of[i], row_of[i], m, reach, levels_i)
-            for yy in range(y_lo, y_hi):
-                for s in range(cell_start[base + yy * nwx + x_lo], cell_start[base + yy * nwx + x_hi]):
-                    j = sorted_index[s]
-                    if j == i:
-                        continue
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    if dx * dx + dy * dy < r2max:
-                        if out_i.size > 0:
-                            out_i[k] = i
-                            out_j[k] = j
-                        k += 1
-    return k
-
-
 @dataclass
 class CellGrid:
     """The finest lattice over the domain, the levels' windows of the last build, and the arrays of

@@ -10,7 +10,6 @@ Derived quantities at the output steps: c' (E21 / E36), a'' (E18), pressures (E2
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
