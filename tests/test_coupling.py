@@ -66,24 +66,30 @@ def test_solid_receives_exactly_the_force_the_fluid_feels(plate_run):
 THIN = ["solids.0.mesh.thickness_m=0.0125", "solids.0.mesh.origin_m=[0.0, -0.0125]"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "without dry-side layers a 12.5 mm plate (2 node rows; 2h = 65 mm) under 2 m of water leaks at "
-    "t = 0.07 s, a particle 5.7 mm into the plate near the clamped corner: the reason for dry_layers"))
-def test_thin_plate_without_dry_layers_leaks(tmp_path):
-    thin_plate_seals(tmp_path, [])
+def test_thin_plate_without_dry_layers_leaks_and_the_guard_names_it(tmp_path):
+    """Without dry-side layers a 12.5 mm plate (2 node rows; 2h = 65 mm) under 2 m of water leaks
+    (at t = 0.07 s, a particle 5.7 mm into the plate near the clamped corner): the reason for
+    dry_layers. The run must stop on the penetration guard, not for another reason."""
+    result = run_case(thin_plate_case([]), tmp_path)
+    assert result.summary["status"] == "failed" and result.summary["cause"] == "wall_penetration", result.summary
+    assert result.summary["simulated_time_s"] < 0.3
 
 
 def test_thin_plate_with_dry_layers_seals_the_water_above_it(tmp_path):
     thin_plate_seals(tmp_path, ["solids.0.dry_face=bottom_face", "solids.0.dry_layers=3"])
 
 
-def thin_plate_seals(tmp_path, extra):
+def thin_plate_case(extra):
     # 12.5 mm plate (two node rows), kernel support 2h = 65 mm: the fluid sees through it
     loaded = load_case(CASES / "hydrostatic_plate.yaml", THIN + extra + [
         "solids.0.material.youngs_modulus_Pa=1.0e11", "probes.0.y_m=-0.00625", "time.end_time_s=0.3",
         "output.field_interval_s=0.3"])
     assert 2 * 1.3 * loaded.case.discretisation.dx_m > loaded.case.solids[0].mesh.thickness_m
-    result = run_case(loaded, tmp_path)
+    return loaded
+
+
+def thin_plate_seals(tmp_path, extra):
+    result = run_case(thin_plate_case(extra), tmp_path)
     assert result.completed, result.summary["message"]
     import h5py
     with h5py.File(tmp_path / "fields.h5") as f:

@@ -16,31 +16,38 @@ RHO0 = 1000.0
 PEC_SETTLING = bar_not_met(
     "with predict_evaluate_correct the start lattice's rearrangement (peak 0.074 J/m near 2.2 s) has decayed "
     "to 3.1 % of its peak at 5 s (0.75 % with the predictor-corrector; 3.3 / 0.85 % with PEC at CFL 0.1 / "
-    "0.05): the settling of this event is dt-sensitive and PEC damps it more slowly (VALIDATION.md, integrators)")
+    "0.05): the settling of this event is dt-sensitive and PEC damps it more slowly (VALIDATION.md, 'Integrators')")
 SHIFTING_COARSE_TANK = bar_not_met(
     "with fluid.shifting the probe 0.25 m under the surface reads +3.9 % of rho g depth at dx 0.05 (bar 2 %); "
     "at dx 0.02 every probe is within 2 % (NUMERICS-notes D5)")
 
 
-@pytest.fixture(scope="module", params=["predict_evaluate_correct", "predictor_corrector",
-                                        "predict_evaluate_correct+shifting"])
-def hydrostatic_run(request, tmp_path_factory):
-    """The still column with each integrator, and with particle shifting (fluid.shifting)."""
+@pytest.fixture(scope="module")
+def still_tank(tmp_path_factory):
+    """still_tank(variant) -> (loaded, result, history): the still column with an integrator, and
+    with particle shifting ("...+shifting"), one run per variant, kept."""
     from tests.conftest import CASES
 
-    dx = 0.05
-    integrator, _, shifting = request.param.partition("+")
-    loaded = load_case(CASES / "hydrostatic_tank.yaml",
-                       [f"discretisation.dx_m={dx}", "probes.0.y_m=0.05", "output.field_interval_s=null",
-                        f"time.integrator={integrator}", f"fluid.shifting={'{}' if shifting else 'null'}"])
-    result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
-    return loaded, result, read_probe_csv(result.out_dir / "probes.csv")
+    runs = {}
+
+    def run(variant):
+        if variant not in runs:
+            integrator, _, shifting = variant.partition("+")
+            loaded = load_case(CASES / "hydrostatic_tank.yaml",
+                               ["discretisation.dx_m=0.05", "probes.0.y_m=0.05", "output.field_interval_s=null",
+                                f"time.integrator={integrator}", f"fluid.shifting={'{}' if shifting else 'null'}"])
+            result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
+            runs[variant] = loaded, result, read_probe_csv(result.out_dir / "probes.csv")
+        return runs[variant]
+    return run
 
 
-def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run, request):
-    loaded, result, history = hydrostatic_run
-    if loaded.case.fluid.shifting is not None:
-        request.node.add_marker(SHIFTING_COARSE_TANK)
+PEC, PC, SHIFTED = "predict_evaluate_correct", "predictor_corrector", "predict_evaluate_correct+shifting"
+
+
+@pytest.mark.parametrize("variant", [PEC, PC, pytest.param(SHIFTED, marks=SHIFTING_COARSE_TANK)])
+def test_hydrostatic_pressure_matches_rho_g_h(still_tank, variant):
+    loaded, result, history = still_tank(variant)
     assert result.completed
     surface = loaded.case.still_water_level_m
     settled = history["time_s"] >= 4.0
@@ -52,18 +59,23 @@ def test_hydrostatic_pressure_matches_rho_g_h(hydrostatic_run, request):
         assert measured == pytest.approx(expected, rel=0.02), probe.name
 
 
-def test_hydrostatic_column_comes_to_rest_without_penetration(hydrostatic_run, request):
-    loaded, result, history = hydrostatic_run
-    if loaded.case.time.integrator == "predict_evaluate_correct" and loaded.case.fluid.shifting is None:
-        request.node.add_marker(PEC_SETTLING)
+@pytest.mark.parametrize("variant", [PEC, PC, SHIFTED])
+def test_hydrostatic_column_stays_in_its_tank_at_its_density(still_tank, variant):
+    _, result, _ = still_tank(variant)
+    assert result.completed
+    assert result.summary["wall_penetrations"] == 0
+    assert result.summary["max_density_deviation"] < 0.01
+
+
+@pytest.mark.parametrize("variant", [pytest.param(PEC, marks=PEC_SETTLING), PC, SHIFTED])
+def test_hydrostatic_column_comes_to_rest(still_tank, variant):
+    _, _, history = still_tank(variant)
     energy = history["fluid_kinetic_energy_J_per_m"]
     # the square start lattice rearranges once (peak near t = 2 s); viscosity then damps it
     t = history["time_s"]
     one_second_before = np.interp(t[-1] - 1.0, t, energy)
     assert energy[-1] < 0.01 * energy.max()
     assert energy[-1] < 0.5 * one_second_before
-    assert result.summary["wall_penetrations"] == 0
-    assert result.summary["max_density_deviation"] < 0.01
 
 
 def test_dam_break_front_follows_koshizuka_oka(tmp_path):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tests.conftest import CASES
+from tests.conftest import CASES, bar_not_met
 from wcsph_spim.analysis.slamming_theory import WedgeDrop, solve
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
@@ -84,13 +84,15 @@ def constant_velocity_wedge(tmp_path_factory):
     return loaded, result, read_probe_csv(out / "probes.csv")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bar not met: the SPH force (1 ms running mean) is 6-25 % below generalized Wagner for "
-    "0.3 <= c/b <= 0.9 at dx = 0.005 m, worst 0.75 near c/b = 0.37; up to 31 % below at dx = 0.01 m "
-    "(VALIDATION.md, 'Rigid wedge')"))
-def test_constant_velocity_wedge_force_follows_generalized_wagner(constant_velocity_wedge):
-    _, result, h = constant_velocity_wedge
+def test_constant_velocity_wedge_enters_without_penetration(constant_velocity_wedge):
+    _, result, _ = constant_velocity_wedge
     assert result.completed and result.summary["wall_penetrations"] == 0
+
+
+@bar_not_met("the SPH force (1 ms running mean) is 6-25 % below generalized Wagner for 0.3 <= c/b <= 0.9 at "
+             "dx = 0.005 m, worst 0.75 near c/b = 0.37; up to 31 % below at dx = 0.01 m (VALIDATION.md, 'Rigid wedges')")
+def test_constant_velocity_wedge_force_follows_generalized_wagner(constant_velocity_wedge):
+    _, _, h = constant_velocity_wedge
     theory = solve(WedgeDrop(deadrise_deg=30.0, half_breadth_m=0.25, initial_speed_m_per_s=6.15), "gw")
     c_over_b = np.interp(h["time_s"], theory["t_s"], theory["c_m"]) / 0.25
     window = (c_over_b >= 0.3) & (c_over_b <= 0.9)

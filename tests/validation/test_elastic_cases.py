@@ -1,11 +1,11 @@
 """Slow validation, cases 2 and 3 (`make validate`): the paper's elastic cases at its resolutions.
 Figures, plots and wall times: VALIDATION.md. Each bar is its own test on one run per dx; bars not
-yet met are strict xfails stating the numbers (tests/conftest.py::bar_not_met)."""
+yet met are strict xfails stating the numbers (tests/conftest.py::bar_not_met, on the spacing)."""
 
 import numpy as np
 import pytest
 
-from tests.conftest import CASES, bar_not_met
+from tests.conftest import CASES, spacings
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
 from wcsph_spim.runner import run_case
@@ -15,61 +15,60 @@ SEMI = "semi-analytical (Scolan-type)"
 DX = [0.01, 0.005]
 
 
-@pytest.fixture(scope="module", params=DX, ids=lambda dx: f"dx{dx}")
-def scolan_run(request, tmp_path_factory):
-    dx = request.param
-    out = tmp_path_factory.mktemp(f"scolan_{dx}")
-    result = run_case(load_case(CASES / "scolan_wedge.yaml", [f"discretisation.dx_m={dx}",
-                                                              "output.field_interval_s=null"]), out)
-    assert result.completed
-    errors = {(e["column"], e["reference"]): e for e in result.summary["errors"]}
-    h = read_probe_csv(out / "probes.csv")
-    b, c, a = (errors[(k, SEMI)] for k in ("B_deflection_m", "C_pressure_Pa", "A_pressure_Pa"))
-    print(f"dx = {dx}: B L2 {b['relative_l2']:.3f}, B(2.2 ms) {np.interp(0.0022, h['time_s'], h['B_deflection_m']):.4g} m, "
-          f"C peak {c['peak_simulated']:.3g} Pa at {c['peak_time_simulated_s']:.5f} s, mean A {a['mean_simulated']:.3g} Pa")
-    return dx, errors, h
+@pytest.fixture(scope="module")
+def scolan(tmp_path_factory):
+    """scolan(dx) -> (dx, errors by (column, reference), probe history): one run per dx, kept."""
+    runs = {}
+
+    def run(dx):
+        if dx not in runs:
+            out = tmp_path_factory.mktemp(f"scolan_{dx}")
+            result = run_case(load_case(CASES / "scolan_wedge.yaml", [f"discretisation.dx_m={dx}",
+                                                                      "output.field_interval_s=null"]), out)
+            assert result.completed
+            errors = {(e["column"], e["reference"]): e for e in result.summary["errors"]}
+            runs[dx] = dx, errors, read_probe_csv(out / "probes.csv")
+        return runs[dx]
+    return run
 
 
-@pytest.fixture
-def scolan(scolan_run, unmet_bar):
-    unmet_bar(scolan_run[0])
-    return scolan_run
-
-
-@pytest.mark.unmet_at((0.01, 0.005), "B relative L2 (0.3-2.2 ms) against the semi-analytical curve is 13.5 % at "
-                      "dx 0.01 and 14.1 % at dx 0.005 (bar 10 %); the SPH loads converge to the generalized-Wagner "
-                      "pressure, the reference uses the linear one (VALIDATION.md, case 3)")
-def test_scolan_mid_span_deflection_follows_the_semi_analytical_curve(scolan):
-    _, errors, _ = scolan
+@pytest.mark.parametrize("dx", spacings(DX, {
+    0.01: "B relative L2 (0.3-2.2 ms) against the semi-analytical curve is 13.5 % at dx 0.01 (bar 10 %); the SPH "
+          "loads converge to the generalized-Wagner pressure, the reference uses the linear one (VALIDATION.md, case 3)",
+    0.005: "B relative L2 is 14.1 % at dx 0.005 (bar 10 %; VALIDATION.md, case 3)"}))
+def test_scolan_mid_span_deflection_follows_the_semi_analytical_curve(scolan, dx):
+    _, errors, _ = scolan(dx)
     assert errors[("B_deflection_m", SEMI)]["relative_l2"] <= 0.10
 
 
-@pytest.mark.unmet_at((0.01, 0.005), "B(2.2 ms) is 9.30 mm at dx 0.01 and 9.21 mm at dx 0.005, below the "
-                      "reference 11.1 mm - 10 % (VALIDATION.md, case 3)")
-def test_scolan_mid_span_deflection_at_2_2_ms(scolan):
-    _, _, h = scolan
+@pytest.mark.parametrize("dx", spacings(DX, {
+    0.01: "B(2.2 ms) is 9.30 mm at dx 0.01, below the reference 11.1 mm - 10 % (VALIDATION.md, case 3)",
+    0.005: "B(2.2 ms) is 9.21 mm at dx 0.005, below the reference 11.1 mm - 10 % (VALIDATION.md, case 3)"}))
+def test_scolan_mid_span_deflection_at_2_2_ms(scolan, dx):
+    _, _, h = scolan(dx)
     assert np.interp(0.0022, h["time_s"], h["B_deflection_m"]) == pytest.approx(11.1e-3, rel=0.10)
 
 
-@pytest.mark.unmet_at((0.005,), "C's peak is 35.2 MPa at dx 0.005 (+20.5 %; bar 29.2 MPa +- 15 %): a spike of the "
-                      "first row of water at the wall (VALIDATION.md, case 3)")
-def test_scolan_chine_pressure_peak(scolan):
-    _, errors, _ = scolan
+@pytest.mark.parametrize("dx", spacings(DX, {
+    0.005: "C's peak is 35.2 MPa at dx 0.005 (+20.5 %; bar 29.2 MPa +- 15 %): a spike of the first row of water "
+           "at the wall (VALIDATION.md, case 3)"}))
+def test_scolan_chine_pressure_peak(scolan, dx):
+    _, errors, _ = scolan(dx)
     assert errors[("C_pressure_Pa", SEMI)]["peak_simulated"] == pytest.approx(29.2e6, rel=0.15)
 
 
-@pytest.mark.unmet_at((0.01,), "at dx 0.01 C's largest value in the reference window is 27.5 MPa at 2.10 ms (bar "
-                      "1.94 +- 0.1 ms): the Shepard reading spikes at 20-27 MPa from 1.95 to 2.13 ms, each row of water "
-                      "meeting the wall; the predictor-corrector gives 35.5 MPa at 2.03 ms. The spike's time and height "
-                      "move with round-off-level changes (27.0 MPa at 2.04 ms before this session's kernel changes): "
-                      "no robust measure until the wall model is mended (VALIDATION.md, case 3)")
-def test_scolan_chine_pressure_peak_time(scolan):
-    _, errors, _ = scolan
+@pytest.mark.parametrize("dx", spacings(DX, {
+    0.01: "at dx 0.01 C's largest value in the reference window is 27.5 MPa at 2.10 ms (bar 1.94 +- 0.1 ms): the "
+          "Shepard reading spikes at 20-27 MPa from 1.95 to 2.13 ms, each row of water meeting the wall; the spike's "
+          "time and height move with round-off-level changes (VALIDATION.md, case 3)"}))
+def test_scolan_chine_pressure_peak_time(scolan, dx):
+    _, errors, _ = scolan(dx)
     assert errors[("C_pressure_Pa", SEMI)]["peak_time_simulated_s"] == pytest.approx(1.94e-3, abs=1e-4)
 
 
-def test_scolan_keel_pressure_mean(scolan):
-    _, errors, _ = scolan
+@pytest.mark.parametrize("dx", spacings(DX))
+def test_scolan_keel_pressure_mean(scolan, dx):
+    _, errors, _ = scolan(dx)
     a = errors[("A_pressure_Pa", SEMI)]
     assert a["mean_simulated"] == pytest.approx(a["mean_reference"], rel=0.15)
 

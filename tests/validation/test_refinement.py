@@ -1,5 +1,6 @@
-"""Slow validation of `discretisation.refinement` (issue 17; VALIDATION.md, "Refinement"): a refined run against the uniform run at its fine spacing, and the still tank with a
-band. Bars not met are strict xfails stating the numbers."""
+"""Slow validation of `discretisation.refinement` (VALIDATION.md, "Refinement"): a refined run against
+the uniform run at its fine spacing, and the still tank with a band. A bar not met is its own test,
+marked `bar_not_met` with the numbers (tests/conftest.py)."""
 
 import numpy as np
 import pytest
@@ -55,9 +56,9 @@ def test_refined_slam_load_at_a_matches_the_uniform_run(scolan_pair):
     assert ratio == pytest.approx(1.0, abs=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="bar not met: the C load peak of the 0.02 / 0.01 run is 0.928 of the "
-                   "uniform 0.01 run's (bar 2 %; 0.980 at 0.01 / 0.005 against uniform 0.005, 1.004 at "
-                   "0.01 / 0.0025 against uniform 0.0025: VALIDATION.md, 'Refinement')")
+@bar_not_met("the C load peak of the 0.02 / 0.01 run is 0.928 of the "
+             "uniform 0.01 run's (bar 2 %; 0.980 at 0.01 / 0.005 against uniform 0.005, 1.004 at "
+             "0.01 / 0.0025 against uniform 0.0025: VALIDATION.md, 'Refinement')")
 def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
     (_, h_ref), (_, h_uni) = scolan_pair
     ratio = h_ref["C_load_pressure_Pa"].max() / h_uni["C_load_pressure_Pa"].max()
@@ -65,24 +66,32 @@ def test_refined_slam_load_peak_at_c_matches_the_uniform_run(scolan_pair):
     assert ratio == pytest.approx(1.0, abs=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="bar not met: with the box following the wedge (split on the way) B's history "
-                   "is 2.53 % (L2) off the uniform 0.01 run's (2.86 % before splits waited for room), against "
-                   "0.89 % for the fixed box: VALIDATION.md, 'Splitting and merging'")
-def test_slam_in_a_box_that_follows_the_wedge_with_split_merge_reproduces_the_uniform_run(scolan_pair, tmp_path_factory):
-    """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 29): B's history
-    within 2 % of the uniform 0.01 run's, mass and momentum kept to round-off by every pass."""
+@pytest.fixture(scope="module")
+def following_box(scolan_pair, tmp_path_factory):
+    """A smaller box that moves with the wedge (split on the way, NUMERICS-notes item 29)."""
     box = "[{dx_m: 0.01, x_min_m: -0.7, x_max_m: 0.7, y_min_m: -0.12, y_max_m: 0.3, follows: wedge}]"
-    s_fol, h_fol = run(tmp_path_factory, "scolan_wedge.yaml", ["discretisation.dx_m=0.02", f"discretisation.refinement={box}",
-                                                               "discretisation.split_merge={interval_steps: 10}"])
-    _, (s_uni, h_uni) = scolan_pair
-    t = h_uni["time_s"]
-    b = np.interp(t, h_fol["time_s"], h_fol["B_deflection_m"])
-    diff = np.sqrt(np.mean((b - h_uni["B_deflection_m"]) ** 2) / np.mean(h_uni["B_deflection_m"] ** 2))
+    return run(tmp_path_factory, "scolan_wedge.yaml", ["discretisation.dx_m=0.02", f"discretisation.refinement={box}",
+                                                       "discretisation.split_merge={interval_steps: 10}"])
+
+
+def test_a_box_that_follows_the_wedge_splits_water_keeping_mass_and_momentum(following_box):
+    s_fol, _ = following_box
     sm = s_fol["split_merge"]
-    print(f"B history following box vs uniform: {diff:.4f}; splits {sm['splits']}, merges {sm['merges']}; "
-          f"particles {s_fol['particles']['fluid']} / {s_uni['particles']['fluid']}")
-    assert diff < 0.02
     assert sm["splits"] > 0 and sm["max_mass_change_per_pass"] < 1e-15 and sm["max_momentum_change_per_pass"] < 1e-15
+
+
+@bar_not_met("with the box following the wedge (split on the way) B's history is 2.53 % (L2) off the uniform "
+             "0.01 run's (2.86 % before splits waited for room), against 0.89 % for the fixed box: VALIDATION.md, "
+             "'Refinement'")
+def test_slam_in_a_box_that_follows_the_wedge_reproduces_the_uniform_run(following_box, scolan_pair):
+    """B's history within 2 % of the uniform 0.01 run's."""
+    s_fol, h_fol = following_box
+    _, (s_uni, h_uni) = scolan_pair
+    b = np.interp(h_uni["time_s"], h_fol["time_s"], h_fol["B_deflection_m"])
+    diff = np.sqrt(np.mean((b - h_uni["B_deflection_m"]) ** 2) / np.mean(h_uni["B_deflection_m"] ** 2))
+    print(f"B history following box vs uniform: {diff:.4f}; particles {s_fol['particles']['fluid']} / "
+          f"{s_uni['particles']['fluid']}")
+    assert diff < 0.02
 
 
 @pytest.fixture(scope="module")
@@ -100,10 +109,9 @@ def test_still_tank_with_a_band_settles_at_least_as_well_as_the_uniform_tank(tan
     assert ke_ref <= ke_uni
 
 
-@pytest.mark.xfail(strict=True, reason="bar not met: with a factor-two box (coarse dx 0.02) the probes read "
-                   "1.015 / 0.999 / 1.020 (box centre) / 0.994 of rho g depth at 0.98 / 0.75 / 0.50 / 0.25 m "
-                   "(bar 1 %; the uniform tank 1.010 / 1.009 / 1.002 / 1.006): VALIDATION.md, 'Resolution "
-                   "where the slam is'")
+@bar_not_met("with a factor-two box (coarse dx 0.02) the probes read "
+             "1.015 / 0.999 / 1.020 (box centre) / 0.994 of rho g depth at 0.98 / 0.75 / 0.50 / 0.25 m "
+             "(bar 1 %; the uniform tank 1.010 / 1.009 / 1.002 / 1.006): VALIDATION.md, 'Refinement'")
 def test_still_tank_with_a_band_reads_rho_g_depth_within_one_percent(tanks):
     (_, h_ref), _ = tanks
     settled = h_ref["time_s"] >= 4.0

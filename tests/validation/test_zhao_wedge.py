@@ -1,11 +1,11 @@
 """Slow validation, case 1 (`make validate`): the Zhao et al. (1996) free-fall wedge at dx = 0.01 and
 0.005 m against the measured force and drop velocity. Figures and wall times: VALIDATION.md. Bars
-not met are strict xfails stating the numbers (tests/validation/conftest.py)."""
+not met are strict xfails stating the numbers (tests/conftest.py::bar_not_met, on the spacing)."""
 
 import numpy as np
 import pytest
 
-from tests.conftest import CASES
+from tests.conftest import CASES, spacings
 from tests.test_rigid_bodies import running_mean
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
@@ -14,40 +14,46 @@ from wcsph_spim.runner import run_case
 pytestmark = pytest.mark.slow
 
 
-@pytest.fixture(scope="module", params=[0.01, 0.005], ids=lambda dx: f"dx{dx}")
-def zhao_run(request, tmp_path_factory):
-    dx = request.param
-    out = tmp_path_factory.mktemp(f"zhao_{dx}")
-    result = run_case(load_case(CASES / "zhao_wedge.yaml", [f"discretisation.dx_m={dx}",
-                                                            "output.field_interval_s=null"]), out)
-    assert result.completed
-    h = read_probe_csv(out / "probes.csv")
-    t = h["time_s"]
-    force = running_mean(t, h["body_force_y_N_per_m"], 1e-3)   # the measured curve is a smooth by-eye reading
-    i = int(np.argmax(force))
-    v15 = -np.interp(0.015, t, h["body_velocity_y_m_per_s"])
-    print(f"dx = {dx}: peak {force[i]:.0f} N/m at {1e3 * t[i]:.2f} ms, V(15 ms) = {v15:.3f} m/s, "
-          f"wall {result.summary['wall_time_s']:.0f} s")
-    return dx, force[i], t[i], v15
+@pytest.fixture(scope="module")
+def zhao(tmp_path_factory):
+    """zhao(dx) -> (dx, peak of the 1 ms mean force, its time, V(15 ms)): one run per dx, kept."""
+    runs = {}
+
+    def run(dx):
+        if dx not in runs:
+            out = tmp_path_factory.mktemp(f"zhao_{dx}")
+            result = run_case(load_case(CASES / "zhao_wedge.yaml", [f"discretisation.dx_m={dx}",
+                                                                    "output.field_interval_s=null"]), out)
+            assert result.completed
+            h = read_probe_csv(out / "probes.csv")
+            t = h["time_s"]
+            force = running_mean(t, h["body_force_y_N_per_m"], 1e-3)   # the measured curve is a by-eye reading
+            i = int(np.argmax(force))
+            v15 = -np.interp(0.015, t, h["body_velocity_y_m_per_s"])
+            print(f"dx = {dx}: peak {force[i]:.0f} N/m at {1e3 * t[i]:.2f} ms, V(15 ms) = {v15:.3f} m/s, "
+                  f"wall {result.summary['wall_time_s']:.0f} s")
+            runs[dx] = dx, force[i], t[i], v15
+        return runs[dx]
+    return run
 
 
-@pytest.fixture
-def zhao(zhao_run, unmet_bar):
-    unmet_bar(zhao_run[0])
-    return zhao_run
+DX = [0.01, 0.005]
+PEAK = ("the peak force is 30.8-30.9 kN/m, 19 % above the measured 25.8 kN/m (bar +- 10 %), where 2D generalized "
+        "Wagner is itself 8.5 % above it (VALIDATION.md, case 1)")
+VELOCITY = ("V(15 ms) is 5.07-5.09 m/s against the measured 5.35 +- 0.1 m/s; the measured force itself integrates "
+            "to 5.26 m/s (VALIDATION.md, case 1)")
 
 
-@pytest.mark.unmet_at((0.01, 0.005), "the peak force is 30.8-30.9 kN/m, 19 % above the measured 25.8 kN/m "
-                      "(bar +- 10 %), where 2D generalized Wagner is itself 8.5 % above it (VALIDATION.md, case 1)")
-def test_zhao_peak_force_matches_the_experiment(zhao):
-    assert zhao[1] == pytest.approx(25.8e3, rel=0.10)
+@pytest.mark.parametrize("dx", spacings(DX, {0.01: PEAK, 0.005: PEAK}))
+def test_zhao_peak_force_matches_the_experiment(zhao, dx):
+    assert zhao(dx)[1] == pytest.approx(25.8e3, rel=0.10)
 
 
-def test_zhao_peak_force_time_matches_the_experiment(zhao):
-    assert zhao[2] == pytest.approx(0.0145, abs=0.002)
+@pytest.mark.parametrize("dx", spacings(DX))
+def test_zhao_peak_force_time_matches_the_experiment(zhao, dx):
+    assert zhao(dx)[2] == pytest.approx(0.0145, abs=0.002)
 
 
-@pytest.mark.unmet_at((0.01, 0.005), "V(15 ms) is 5.07-5.09 m/s against the measured 5.35 +- 0.1 m/s; the "
-                      "measured force itself integrates to 5.26 m/s (VALIDATION.md, case 1)")
-def test_zhao_drop_velocity_at_15_ms_matches_the_experiment(zhao):
-    assert zhao[3] == pytest.approx(5.35, abs=0.1)
+@pytest.mark.parametrize("dx", spacings(DX, {0.01: VELOCITY, 0.005: VELOCITY}))
+def test_zhao_drop_velocity_at_15_ms_matches_the_experiment(zhao, dx):
+    assert zhao(dx)[3] == pytest.approx(5.35, abs=0.1)
