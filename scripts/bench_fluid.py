@@ -50,7 +50,7 @@ def main() -> None:
                 solver.sort_fluid_by_cell()
             solver.evaluate()
             dt = solver.stable_dt(cfl)
-            solver.save_level_n()
+            solver.level_n.save(solver.state)
             solver.update_from_level_n(0.5 * dt)
             solver.evaluate()
             solver.update_from_level_n(dt)

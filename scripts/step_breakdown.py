@@ -21,8 +21,8 @@ from wcsph_spim.runner import run_case
 from wcsph_spim.solid.solver import ElasticSolid
 
 STAGES = {
-    FluidSolver: ("_build_cell_list", "_pressures", "pair_rates", "extremes", "stable_dt", "group_forces",
-                  "dummy_forces", "save_level_n", "update_from_level_n", "probe_pressure", "sort_fluid_by_cell"),
+    FluidSolver: ("build_cell_list", "_pressures", "pair_rates", "extremes", "stable_dt",
+                  "update_from_level_n", "sort_fluid_by_cell"),
     ElasticSolid: ("advance",),
     ElasticBody: ("place", "fluid_loads", "take_fluid_load", "advance"),
 }

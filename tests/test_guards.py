@@ -25,7 +25,7 @@ def run_with_fault(tmp_path, monkeypatch, fault, after_evaluations: int = 6, ove
     def evaluate(self):
         if self.evaluations == after_evaluations:
             fault(self)
-            for name, saved in self._saved.items():
+            for name, saved in self.level_n.arrays.items():
                 saved[:] = getattr(self.state, name)[: self.state.n_fluid]
         original(self)
 

@@ -9,6 +9,7 @@ from wcsph_spim.case.loader import load_case
 from wcsph_spim.fluid.solver import FluidSolver
 from wcsph_spim.observers import BodyLoadProbes, build_probes
 from wcsph_spim.scene import build_scene
+from wcsph_spim.fluid import readings
 
 
 def tiling_probes(vertices, per_edge):
@@ -61,11 +62,11 @@ def test_load_probes_tiling_the_outline_add_up_to_the_normal_part_of_the_body_fo
     pressures = probe.measure(solver)
     integrated = sum(p * w.length * w.inward for p, w in zip(pressures, probe.windows.windows))
     s = solver.state
-    by_fluid = solver.group_forces_by_fluid(body.group, np.empty((s.n_fluid, 2)))
-    on_dummies = solver.dummy_forces(body.start, body.stop, np.empty((body.stop - body.start, 2)))
+    by_fluid = readings.group_forces_by_fluid(solver, body.group, np.empty((s.n_fluid, 2)))
+    on_dummies = readings.dummy_forces(solver, body.start, body.stop, np.empty((body.stop - body.start, 2)))
     # the water's forces on the body, gathered by water particle or by dummy, are the force that moves it
     np.testing.assert_allclose(by_fluid.sum(axis=0), on_dummies.sum(axis=0), rtol=1e-9)
-    np.testing.assert_allclose(on_dummies.sum(axis=0), solver.group_forces()[body.group], rtol=1e-9)
+    np.testing.assert_allclose(on_dummies.sum(axis=0), readings.group_forces(solver)[body.group], rtol=1e-9)
     # and the probes add up to its normal part, each particle's force on the face nearest it
     edge, _, _ = nearest_edges(s.x[: s.n_fluid] - body.motion.now.x, s.y[: s.n_fluid] - body.motion.now.y,
                             body.vertices)

@@ -28,6 +28,7 @@ from .solid.body import SolidBody, face_forces
 from .solid.mesh import TriMesh
 from .state import ParticleState
 from .core import Checkpointed
+from .fluid import readings
 
 
 def node_dummy_volumes(mesh: TriMesh, spacing: float) -> np.ndarray:
@@ -180,7 +181,7 @@ class ElasticBody(Checkpointed):
         """Nodal loads of the fluid [N/m] of its last evaluation, into `out`, as the case's
         `fluid_load` says."""
         if self.body.spec.fluid_load == "pairwise":
-            fluid.dummy_forces(self.start, self.stop, self._all_forces)
+            readings.dummy_forces(fluid, self.start, self.stop, self._all_forces)
             out[:] = self._all_forces[: self.n_nodes]
             if self.ghost_hosts.size:
                 np.add.at(out, self.ghost_hosts, self._all_forces[self.n_nodes:])

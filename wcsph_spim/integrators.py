@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from .core import Checkpointed
+from .fluid import readings
+from .fluid.shifting import shift_fluid
 
 
 @dataclass
@@ -54,11 +56,11 @@ class Systems(Checkpointed):
         if self.fluid is None or not self._needs_forces:
             return None
         if self._forces is None:       # e.g. after a checkpoint restored the rates
-            self._forces = self.fluid.group_forces()
+            self._forces = readings.group_forces(self.fluid)
         return self._forces
 
     def save(self) -> None:
-        self.fluid.save_level_n()
+        self.fluid.level_n.save(self.fluid.state)
         for body in self.bodies:
             body.motion.save_level_n()
 
@@ -67,7 +69,7 @@ class Systems(Checkpointed):
         asks for particle shifting)."""
         self.fluid.update_from_level_n(h, final)
         if final:
-            self.fluid.shift_particles()
+            shift_fluid(self.fluid)
         for body in self.bodies:
             body.motion.advance(t_n, h, forces[body.group])
             body.place(self.fluid.state)

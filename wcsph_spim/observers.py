@@ -19,6 +19,7 @@ from .resolution import ResolutionMap
 from .scene import Scene
 from .errors import MeshError
 from .core import Checkpointed
+from .fluid import readings
 
 
 @dataclass
@@ -36,7 +37,7 @@ class PointPressureProbes:
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         h_m = self.h_m if self.resolution_map is None else self.resolution_map.h_at(self.x_m, self.y_m, solver.state)
-        solver.probe_pressure(self.x_m, self.y_m, h_m, self._out)
+        readings.probe_pressure(solver, self.x_m, self.y_m, h_m, self._out)
         return self._out.tolist()
 
 
@@ -85,7 +86,7 @@ class GroupForceValue:
     group: int
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        return solver.group_forces()[self.group].tolist()
+        return readings.group_forces(solver)[self.group].tolist()
 
 
 @dataclass
@@ -96,7 +97,7 @@ class ImpulseValue:
     group: int
 
     def measure(self, solver: FluidSolver, loop) -> list[float]:
-        return loop.group_impulse[self.group].tolist()
+        return loop.systems.group_impulse[self.group].tolist()
 
 
 @dataclass
@@ -108,7 +109,7 @@ class BodyMotionValue:
     still_water_level_m: float
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
-        fx, fy = solver.group_forces()[self.body.group]
+        fx, fy = readings.group_forces(solver)[self.body.group]
         return [float(fx), float(fy), float(self.body.motion.now.vy), self.body.keel_depth(self.still_water_level_m)]
 
 
@@ -119,7 +120,7 @@ def body_pushes(solver: FluidSolver, body, scratch: np.ndarray):
     s = solver.state
     if scratch.shape[0] != s.n_fluid:
         scratch = np.empty((s.n_fluid, 2))
-    f = solver.group_forces_by_fluid(body.group, scratch)
+    f = readings.group_forces_by_fluid(solver, body.group, scratch)
     touching = np.flatnonzero((f[:, 0] != 0.0) | (f[:, 1] != 0.0))
     k = body.motion.now
     edge, along, _ = nearest_edges(s.x[touching] - k.x, s.y[touching] - k.y, body.vertices)
@@ -166,7 +167,7 @@ class BodyPressureProbes:
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         k = self.body.motion.now
-        solver.probe_pressure(self.local_x_m + k.x, self.local_y_m + k.y, self.h_m, self._out)
+        readings.probe_pressure(solver, self.local_x_m + k.x, self.local_y_m + k.y, self.h_m, self._out)
         return self._out.tolist()
 
 
@@ -208,7 +209,7 @@ class SolidPressureValue:
         outward = np.array([e[1], -e[0]]) / np.hypot(*e)
         point = self.weights @ xy + self._offset * outward
         self._x[0], self._y[0] = point
-        solver.probe_pressure(self._x, self._y, self.h_m, self._out)
+        readings.probe_pressure(solver, self._x, self._y, self.h_m, self._out)
         return [float(self._out[0])]
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from .fluid.solver import FluidSolver
 from .integrators import PredictEvaluateCorrect, Systems
+from . import guards
 from .errors import Interrupted, SimulationError
 from .core import Checkpointed
 
@@ -41,6 +42,12 @@ class LoopStats(Checkpointed):
     max_solid_substeps: int = 0
     wall_time_s: float = 0.0
     t_s: float = 0.0
+
+    def record_step(self, dt: float, step: int) -> None:
+        self.t_s += dt
+        self.steps = step
+        self.dt_min_s = min(self.dt_min_s, dt)
+        self.dt_max_s = max(self.dt_max_s, dt)
 
 
 @dataclass
@@ -75,11 +82,6 @@ class TimeLoop(Checkpointed):
         self.next_sample = self.sample_interval_s
         self.stop_requested = False   # set by a signal handler: checkpoint, then stop
 
-    @property
-    def group_impulse(self) -> np.ndarray:
-        """(groups, 2) impulse of the fluid on each dummy group [N s/m], as the updates applied it."""
-        return self.systems.group_impulse
-
     def _all_solids(self):
         return list(self.solids) + [e.body for e in self.elastic]
 
@@ -87,79 +89,14 @@ class TimeLoop(Checkpointed):
     def t_s(self) -> float:
         return self.stats.t_s
 
-    # -- guards ----------------------------------------------------------------------------
-    def _guard(self, step: int) -> None:
-        t = self.stats.t_s
-        if self.solver is not None:
-            vmax, amax, deviation, deviation_all, bad = self.solver.extremes()
-            s = self.solver.state
-            if bad >= 0:
-                raise SimulationError("non_finite", f"non-finite value at t = {t:.6g} s, step {step}: fluid "
-                                      f"particle {bad} at ({s.x[bad]:.6g}, {s.y[bad]:.6g}) m")
-            self.stats.max_density_deviation = max(self.stats.max_density_deviation, deviation)
-            self.stats.max_density_deviation_all = max(self.stats.max_density_deviation_all, deviation_all)
-            if deviation > self.density_deviation_limit:
-                raise SimulationError("density_deviation", f"|rho - rho0|/rho0 = {deviation:.3g} off the free "
-                                      f"surface exceeds {self.density_deviation_limit:g} at t = {t:.6g} s, step {step}")
-        for body in self._all_solids():
-            u = body.solver.u
-            if not np.all(np.isfinite(u)):
-                node = int(np.flatnonzero(~np.isfinite(u).all(axis=1))[0])
-                raise SimulationError("non_finite", f"non-finite displacement of solid '{body.name}' at "
-                                      f"t = {t:.6g} s, step {step}: node {node} at {body.mesh.nodes[node].tolist()} m")
-
-    def _check_at_sample(self, step: int) -> None:
-        t = self.stats.t_s
-        for body in self._all_solids():
-            j = body.solver.smallest_jacobian()
-            self.stats.min_jacobian = min(self.stats.min_jacobian, j)
-            if j <= 0.0:
-                raise SimulationError("inverted_element", f"solid '{body.name}' has an inverted element "
-                                      f"(det F = {j:.3g}) at t = {t:.6g} s, step {step}")
-        if self.solver is None:
-            return
-        s = self.solver.state
-        checks = [("a tank wall",) + tuple(self.solver.penetrations())]
-        checks += [(f"body '{b.name}'",) + tuple(b.penetrations(s, self.solver.params.dx)) for b in self.bodies]
-        checks += [(f"solid '{e.name}'",) + tuple(e.penetrations(s, self.solver.grid)) for e in self.elastic]
-        total = sum(c[1] for c in checks)
-        self.stats.max_penetrations = max(self.stats.max_penetrations, total)
-        for where, count, first in checks:
-            if count:
-                raise SimulationError("wall_penetration", f"{count} fluid particle(s) inside {where} at "
-                                      f"t = {t:.6g} s, step {step}; first: particle {first} at "
-                                      f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
-
     # -- stepping --------------------------------------------------------------------------
-    def _stable_dt(self) -> float:
-        if self.fixed_dt_s is not None:
-            return self.fixed_dt_s
-        if self.solver is not None:
-            body_speed = max((b.speed for b in self.bodies), default=0.0)
-            return self.solver.stable_dt(self.cfl, body_speed)
-        return min(s.solver.stable_dt for s in self._all_solids())
-
     def _sample(self) -> None:
         for obs in self.observers:
             obs.sample(self.stats.t_s, self)
 
     def checkpointed_parts(self) -> list:
-        """(stable name, object) of everything whose state makes up the run, each a `Checkpointed`;
-        the names are the checkpoint file's groups."""
-        out = [("loop", self), ("systems", self.systems), ("stats", self.stats)]
-        if self.solver is not None:
-            out += [("fluid", self.solver), ("particles", self.solver.state), ("rates", self.solver.rates)]
-        if self.adaptivity is not None:
-            out.append(("adaptivity", self.adaptivity))
-        out += [(f"body{i}_motion", body.motion) for i, body in enumerate(self.bodies)]
-        out += [(f"solid{i}", solid.solver) for i, solid in enumerate(self.solids)]
-        for i, e in enumerate(self.elastic):
-            out += [(f"elastic{i}", e), (f"elastic{i}_solid", e.body.solver)]
-        for i, obs in enumerate(self.observers):
-            parts = getattr(obs, "checkpointed_parts", None)     # a probe recorder or a field recorder
-            if parts is not None:
-                out += parts(f"observer{i}")
-        return out
+        """(stable name, object) of everything whose state makes up the run (`checkpointed_parts`)."""
+        return checkpointed_parts(self)
 
     def run(self, resume: bool = False) -> LoopStats:
         """From t = 0, or (resume) from the state a checkpoint restored into this loop."""
@@ -212,44 +149,77 @@ class TimeLoop(Checkpointed):
             body.start += delta
             body.stop += delta
 
-    def _adapt(self) -> bool:
-        """A split-and-merge pass; when it changed the water, the particles are cell-ordered and the
-        rates evaluated afresh (the next step's F(phi^n)). Returns whether it sorted them."""
-        new = self.adaptivity.adapt(self.solver)
-        if new is None:
-            return False
-        self.replace_fluid(*new)
-        self.solver.sort_fluid_by_cell()
-        self.systems.evaluate()
-        return True
-
     def _one_step(self, eps: float) -> None:
         solver, stats = self.solver, self.stats
         sorted_now = (self.adaptivity is not None and self.step > 0
-                      and self.step % self.adaptivity.interval_steps == 0 and self._adapt())
+                      and self.step % self.adaptivity.interval_steps == 0 and adapt(self))
         if solver is not None and self.step % self.reorder_interval_steps == 0 and self.step > 0 and not sorted_now:
             solver.sort_fluid_by_cell()           # the rates are permuted with the particles
         self.integrator.prepare(self.systems)
-        dt = self._stable_dt()
-        if not dt > self.dt_floor_s:
-            raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
-                                  f"{self.dt_floor_s:g} s at t = {stats.t_s:.6g} s, step {self.step}")
-        # reach the next sample (or the end) in equal steps no longer than dt
-        remaining = min(self.next_sample, self.end_time_s) - stats.t_s
-        dt = remaining / math.ceil(remaining / dt - 1e-9)
+        dt = step_dt(self)
         substeps = self.integrator.step(self.systems, stats.t_s, dt)
         stats.max_solid_substeps = max(stats.max_solid_substeps, substeps)
-        stats.t_s += dt
         self.step += 1
-        stats.steps = self.step
-        stats.dt_min_s = min(stats.dt_min_s, dt)
-        stats.dt_max_s = max(stats.dt_max_s, dt)
-        self._guard(self.step)
+        stats.record_step(dt, self.step)
+        guards.after_step(stats, solver, self._all_solids(), self.density_deviation_limit, self.step)
         if stats.t_s >= self.next_sample - eps:
             self.n_samples += 1
             if abs(stats.t_s - self.next_sample) <= eps:
                 stats.t_s = self.next_sample   # remove round-off so samples fall on the grid
             self.integrator.at_sample(self.systems)   # probes read pressures and the cell list of this state
-            self._check_at_sample(self.step)
+            guards.at_sample(stats, solver, self.bodies, self.elastic, self._all_solids(), self.step)
             self._sample()
             self.next_sample = (self.n_samples + 1) * self.sample_interval_s
+
+
+def stable_dt(loop: TimeLoop) -> float:
+    """The case's fixed dt, or the fluid's CFL and force criteria (the bodies' speed included), or,
+    without fluid, the solids' stable step."""
+    if loop.fixed_dt_s is not None:
+        return loop.fixed_dt_s
+    if loop.solver is not None:
+        body_speed = max((b.speed for b in loop.bodies), default=0.0)
+        return loop.solver.stable_dt(loop.cfl, body_speed)
+    return min(s.solver.stable_dt for s in loop._all_solids())
+
+
+def step_dt(loop: TimeLoop) -> float:
+    """The stable dt, reduced so that the next sample (or the end) is reached in equal steps; a dt
+    below the floor stops the run (`dt_collapse`)."""
+    dt = stable_dt(loop)
+    if not dt > loop.dt_floor_s:
+        raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
+                              f"{loop.dt_floor_s:g} s at t = {loop.stats.t_s:.6g} s, step {loop.step}")
+    remaining = min(loop.next_sample, loop.end_time_s) - loop.stats.t_s
+    return remaining / math.ceil(remaining / dt - 1e-9)
+
+
+def checkpointed_parts(loop: TimeLoop) -> list:
+    """(stable name, object) of everything whose state makes up the run, each a `Checkpointed`;
+    the names are the checkpoint file's groups."""
+    out = [("loop", loop), ("systems", loop.systems), ("stats", loop.stats)]
+    if loop.solver is not None:
+        out += [("fluid", loop.solver), ("particles", loop.solver.state), ("rates", loop.solver.rates)]
+    if loop.adaptivity is not None:
+        out.append(("adaptivity", loop.adaptivity))
+    out += [(f"body{i}_motion", body.motion) for i, body in enumerate(loop.bodies)]
+    out += [(f"solid{i}", solid.solver) for i, solid in enumerate(loop.solids)]
+    for i, e in enumerate(loop.elastic):
+        out += [(f"elastic{i}", e), (f"elastic{i}_solid", e.body.solver)]
+    for i, obs in enumerate(loop.observers):
+        parts = getattr(obs, "checkpointed_parts", None)     # a probe recorder or a field recorder
+        if parts is not None:
+            out += parts(f"observer{i}")
+    return out
+
+
+def adapt(loop: TimeLoop) -> bool:
+    """A split-and-merge pass; when it changed the water, the particles are cell-ordered and the
+    rates evaluated afresh (the next step's F(phi^n)). Returns whether it sorted them."""
+    new = loop.adaptivity.adapt(loop.solver)
+    if new is None:
+        return False
+    loop.replace_fluid(*new)
+    loop.solver.sort_fluid_by_cell()
+    loop.systems.evaluate()
+    return True

@@ -100,3 +100,23 @@ def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0,
         out[a, 3] = guxx * dxa + guxy * dya
         out[a, 4] = guyx * dxa + guyy * dya
 
+
+def shift_fluid(solver) -> None:
+    """delta-plus-SPH shifting of the solver's present state, when the case asks for it
+    (`solver.shift` allocated), on a fresh cell list with the last evaluation's kernel sums:
+    positions, and the density and velocity they carry to first order. The level-n copy, if it holds
+    the present state, moves too."""
+    if solver.shift is None:
+        return
+    s, r, p = solver.state, solver.rates, solver.params
+    vmax = solver.extremes()[0]
+    solver.build_cell_list()
+    shifting_displacements(s.n_fluid, s.x, s.y, s.vx, s.vy, s.mass, s.rho, r.kernel_sum, p.h, p.dx,
+                           p.shift_cfl * vmax / p.c0, p.shift_r, p.shift_exponent, p.surface_threshold,
+                           p.shift_interior, *solver.grid.args(), solver.shift)
+    nf, level_n = s.n_fluid, solver.level_n
+    for j, name in enumerate(("x", "y", "rho", "vx", "vy")):
+        getattr(s, name)[:nf] += solver.shift[:, j]
+        if level_n.is_present:
+            np.copyto(level_n.arrays[name], getattr(s, name)[:nf])
+    solver.moved()

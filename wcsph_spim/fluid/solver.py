@@ -13,7 +13,6 @@ from ..core import Checkpointed, FluidParameters
 from ..state import FluidRates, ParticleState
 from . import equations as eq
 from . import particle_passes as passes
-from .shifting import shifting_displacements
 from .neighbours import CellGrid
 from ..errors import SimulationError
 
@@ -21,6 +20,22 @@ from ..errors import SimulationError
 # candidates instead of 36 h^2; one evaluation of the dam break 13 % faster at dx = 0.007 (5.82 against
 # 6.7 ms), 30 % at dx = 0.02, 3 % at dx = 0.0035 (BENCHMARKS.md); 3 cells each side was slower again
 CELL_REACH = 2
+
+
+class LevelN:
+    """The fluid's level-n copy (Monaghan's predictor-corrector updates from it). `is_present`: it
+    holds the present state, as a step's final update writes both, so the next save is free."""
+
+    def __init__(self, arrays: dict[str, np.ndarray]):
+        self.arrays = arrays
+        self.is_present = False
+
+    def save(self, s: ParticleState) -> None:
+        if self.is_present:
+            return
+        for name, arr in self.arrays.items():
+            np.copyto(arr, getattr(s, name)[:s.n_fluid])
+        self.is_present = True
 
 
 class FluidSolver(Checkpointed):
@@ -44,17 +59,16 @@ class FluidSolver(Checkpointed):
         self.evaluations = 0
         self._kernel_sum_ready = False
         self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
-        self._forces_scratch = np.zeros((64, max(n_groups, 1), 2))                  # per-chunk sums
+        self.forces_scratch = np.zeros((64, max(n_groups, 1), 2))                   # per-chunk sums (readings.py)
         self._allocate_scratch()
 
     def _allocate_scratch(self) -> None:
         s, nf = self.state, self.state.n_fluid
-        self._saved = {name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")}
-        self._saved_is_present = False     # the level-n arrays hold the present state (a final update wrote both)
+        self.level_n = LevelN({name: np.empty(nf) for name in ("x", "y", "vx", "vy", "rho")})
         self._neighbour_pack = np.empty((s.n, 9))   # fluid_rates scratch: no allocation per call
         self._pair_sums = np.empty((s.n, 4))
         self._extremes = None       # of the present state and rates; cleared by whatever changes them
-        self._shift = np.zeros((nf, 5)) if self.params.shift_cfl > 0.0 else None
+        self.shift = np.zeros((nf, 5)) if self.params.shift_cfl > 0.0 else None   # shifting.shift_fluid
 
     def replace_fluid(self, fluid: dict[str, np.ndarray], kernel_sum: np.ndarray) -> int:
         """Put new fluid particles (`ParticleState`'s fluid fields, one length) in place of the
@@ -73,20 +87,10 @@ class FluidSolver(Checkpointed):
         self._allocate_scratch()
         return new_nf - nf
 
-    # -- one rate evaluation: three gather passes ------------------------------------------
-    def _build_cell_list(self) -> None:
-        s = self.state
-        outside = self.grid.build(s.x, s.y, s.h)
+    def build_cell_list(self) -> None:
+        outside = self.grid.build(self.state.x, self.state.y, self.state.h)
         if outside:
-            first = int(np.flatnonzero(self.grid.cell_of < 0)[0])
-            kind = "fluid" if first < s.n_fluid else "dummy"
-            if not (np.isfinite(s.x[first]) and np.isfinite(s.y[first])):
-                raise SimulationError("non_finite", f"non-finite position of {kind} particle {first}: "
-                                      f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
-            raise SimulationError(
-                "particle_left_domain",
-                f"{outside} particle(s) left the domain; first: {kind} particle {first} at "
-                f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
+            raise left_the_domain(self.state, self.grid, outside)
 
     def _pressures(self) -> None:
         """Equation of state and free surface of the fluid, then the dummies' Adami pressure."""
@@ -96,7 +100,7 @@ class FluidSolver(Checkpointed):
                           s.dummy_ax, s.dummy_ay, *self.grid.args())
 
     def evaluate(self) -> None:
-        self._build_cell_list()
+        self.build_cell_list()
         for _ in range(1 if self._kernel_sum_ready else 2):   # first call: rates once for kernel sums
             self._pressures()
             self.pair_rates()
@@ -115,7 +119,7 @@ class FluidSolver(Checkpointed):
     def refresh_pressures(self) -> None:
         """The cell list and the pressures of the present state, without the rates: what probes and
         the penetration checks read at a sample (the free-surface flags from the last kernel sums)."""
-        self._build_cell_list()
+        self.build_cell_list()
         self._pressures()
         self._extremes = None
 
@@ -136,87 +140,48 @@ class FluidSolver(Checkpointed):
             dt = min(dt, 0.25 * np.sqrt(self.h_min / amax))
         return dt
 
-    # -- Monaghan (1989) predictor-corrector -----------------------------------------------
-    def save_level_n(self) -> None:
-        if self._saved_is_present:        # the last step's final update kept its result as level n
-            return
-        s, nf = self.state, self.state.n_fluid
-        for name, arr in self._saved.items():
-            np.copyto(arr, getattr(s, name)[:nf])
-        self._saved_is_present = True
-
     def update_from_level_n(self, dt: float, final: bool = False) -> None:
         """phi = phi^n + dt F; `final`: the step's last update, whose result is the next level n."""
-        s, r, n = self.state, self.rates, self._saved
+        s, r, n = self.state, self.rates, self.level_n.arrays
         passes.euler_update(s.n_fluid, dt, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
                             s.x, s.y, s.vx, s.vy, s.rho, final)
-        self._saved_is_present = final
+        self.level_n.is_present = final
         self._extremes = None
 
-    def shift_particles(self) -> None:
-        """delta-plus-SPH shifting (`shifting_displacements`) of the present state, when the case
-        asks for it, on a fresh cell list with the last evaluation's kernel sums: positions, and the
-        density and velocity they carry to first order. The level-n copy, if it holds the present
-        state, moves too."""
-        if self._shift is None:
-            return
-        s, r, p = self.state, self.rates, self.params
-        vmax = self.extremes()[0]
-        self._build_cell_list()
-        shifting_displacements(s.n_fluid, s.x, s.y, s.vx, s.vy, s.mass, s.rho, r.kernel_sum, p.h, p.dx,
-                               p.shift_cfl * vmax / p.c0, p.shift_r, p.shift_exponent, p.surface_threshold,
-                               p.shift_interior, *self.grid.args(), self._shift)
-        nf = s.n_fluid
-        for j, name in enumerate(("x", "y", "rho", "vx", "vy")):
-            getattr(s, name)[:nf] += self._shift[:, j]
-            if self._saved_is_present:
-                np.copyto(self._saved[name], getattr(s, name)[:nf])
+    def moved(self) -> None:
+        """The particles were moved outside a stage (shifted): the extremes are stale."""
         self._extremes = None
-
-    def group_forces(self) -> np.ndarray:
-        """(n_groups, 2) force [N/m] that the fluid exerts on each dummy group, as the exact
-        reaction of the pairwise forces the group exerts on the fluid."""
-        return passes.group_forces(self.state.n_fluid, self.state.mass, self.rates.group_accel, self._forces_scratch)
 
     def sort_fluid_by_cell(self) -> None:
-        """Cell-order the fluid particles so neighbours sit close in memory; the rates of the last
-        evaluation move with their particles (an integrator may reuse them). The order is the cell
-        list's own (a stable counting sort), so the list of the new order follows without a rebuild:
-        every cell keeps its range, and its k-th fluid entry overall is now particle k."""
-        s, r, g = self.state, self.rates, self.grid
-        self._build_cell_list()
-        nf = s.n_fluid
-        fluid_entries = g.sorted_index < nf
-        order = g.sorted_index[fluid_entries]
-        s.permute_fluid(order)
-        self._saved_is_present = False
-        for arr in (r.ax, r.ay, r.drho, r.kernel_sum, r.free_surface, r.group_accel):
-            arr[:] = arr[order]
-        g.sorted_index[fluid_entries] = np.arange(nf)
-        for arr in (g.cell_of, g.col_of, g.row_of, g.level_of):
-            arr[:nf] = arr[:nf][order]
+        """Cell-order the fluid particles so neighbours sit close in memory (`sort_by_cell`)."""
+        self.build_cell_list()
+        sort_by_cell(self.state, self.rates, self.grid)
+        self.level_n.is_present = False
         self._extremes = None
 
-    def dummy_forces(self, start: int, stop: int, out: np.ndarray) -> np.ndarray:
-        """(stop - start, 2) force [N/m] the fluid exerts on each dummy start .. stop-1 in the last
-        evaluation: its share of the pair forces, summed in `fluid_rates` on the dummy's side."""
-        nf = self.state.n_fluid
-        np.copyto(out, self.rates.dummy_force[start - nf:stop - nf])
-        return out
 
-    def group_forces_by_fluid(self, group: int, out: np.ndarray) -> np.ndarray:
-        """(n_fluid, 2): the force [N/m] each fluid particle exerts on dummy group `group` in the last
-        evaluation, -m_a group_accel[a, group]; they add up to `group_forces()[group]`."""
-        nf = self.state.n_fluid
-        np.multiply(self.rates.group_accel[:, group, :], -self.state.mass[:nf, None], out=out)
-        return out
+def sort_by_cell(s: ParticleState, r: FluidRates, g: CellGrid) -> None:
+    """The fluid in the order of its just-built cell list; the rates of the last evaluation move with
+    their particles (an integrator may reuse them). The order is the cell list's own (a stable
+    counting sort), so the list of the new order follows without a rebuild: every cell keeps its
+    range, and its k-th fluid entry overall is now particle k."""
+    nf = s.n_fluid
+    fluid_entries = g.sorted_index < nf
+    order = g.sorted_index[fluid_entries]
+    s.permute_fluid(order)
+    for arr in (r.ax, r.ay, r.drho, r.kernel_sum, r.free_surface, r.group_accel):
+        arr[:] = arr[order]
+    g.sorted_index[fluid_entries] = np.arange(nf)
+    for arr in (g.cell_of, g.col_of, g.row_of, g.level_of):
+        arr[:nf] = arr[:nf][order]
 
-    def penetrations(self) -> tuple[int, int]:
-        s = self.state
-        return passes.count_inside_boxes(s.n_fluid, s.x, s.y, self.solid_boxes)
 
-    def probe_pressure(self, px: np.ndarray, py: np.ndarray, probe_h: np.ndarray, out: np.ndarray) -> None:
-        """Shepard fluid pressure at points, each with its kernel's smoothing length `probe_h` [m]; the
-        cell list must be current (after evaluate)."""
-        s = self.state
-        eq.shepard_fluid_pressure(px, py, probe_h, s.n_fluid, s.x, s.y, s.p, *self.grid.point_args(), out)
+def left_the_domain(s: ParticleState, g: CellGrid, outside: int) -> SimulationError:
+    """The error for particles the cell list could not place: a non-finite position, or the domain left."""
+    first = int(np.flatnonzero(g.cell_of < 0)[0])
+    kind = "fluid" if first < s.n_fluid else "dummy"
+    if not (np.isfinite(s.x[first]) and np.isfinite(s.y[first])):
+        return SimulationError("non_finite", f"non-finite position of {kind} particle {first}: "
+                               f"({s.x[first]:.6g}, {s.y[first]:.6g}) m")
+    return SimulationError("particle_left_domain", f"{outside} particle(s) left the domain; first: {kind} "
+                           f"particle {first} at ({s.x[first]:.6g}, {s.y[first]:.6g}) m")
