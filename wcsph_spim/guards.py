@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import SimulationError
+from .solid.solver import smallest_jacobian
 from .fluid import readings
 
 
@@ -37,7 +38,7 @@ def at_sample(stats, solver, bodies, elastic, solids, step: int) -> None:
     """Inverted solid elements (det F <= 0); fluid particles inside a tank wall, a body or a solid."""
     t = stats.t_s
     for body in solids:
-        j = body.solver.smallest_jacobian()
+        j = smallest_jacobian(body.solver)
         stats.min_jacobian = min(stats.min_jacobian, j)
         if j <= 0.0:
             raise SimulationError("inverted_element", f"solid '{body.name}' has an inverted element "

@@ -13,6 +13,7 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
+from . import cross_checks
 from . import geometry_checks as checks
 from .body_schema import Body
 from .schema_base import Strict
@@ -250,105 +251,27 @@ class Case(Strict):
     references: list[ReferenceCurve] = Field(default_factory=list)
     theory: Theory = Field(default_factory=Theory, description="semi-analytical reference options")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _paper_formulation_steps_with_its_integrator(cls, data):
+        """`fluid.formulation: paper` resolves time.integrator to the paper's predictor-corrector (its
+        1.1.2) before validation, and refuses another integrator or shifting with the fields named."""
+        fluid, time = (data.get("fluid"), data.get("time")) if isinstance(data, dict) else (None, None)
+        if not (isinstance(fluid, dict) and fluid.get("formulation") == "paper" and isinstance(time, dict)):
+            return data
+        given = time.get("integrator")
+        if given is not None and given != "predictor_corrector":
+            raise ValueError(f"fluid.formulation 'paper' steps with time.integrator 'predictor_corrector' "
+                             f"(the paper's), not '{given}': drop time.integrator or use fluid.formulation 'default'")
+        if fluid.get("shifting") is not None:
+            raise ValueError("fluid.formulation 'paper' has no particle shifting: set fluid.shifting to null "
+                             "or use fluid.formulation 'default'")
+        return {**data, "time": {**time, "integrator": "predictor_corrector"}}
+
     @model_validator(mode="after")
     def _cross_checks(self) -> "Case":
-        if (self.fluid is None) != (self.tank is None):
-            raise ValueError("fluid and tank go together: give both, or neither for a solid-only case")
-        if self.fluid is None and not self.solids:
-            raise ValueError("a case needs fluid and tank, or at least one solid")
-        if self.fluid is None and self.bodies:
-            raise ValueError("rigid bodies need fluid and tank")
-        solid_names = [s.name for s in self.solids]
-        if len(set(solid_names)) != len(solid_names):
-            raise ValueError(f"solids: names must be unique, got {solid_names}")
-        for i, probe in enumerate(self.probes):
-            if getattr(probe, "solid", None) is not None and probe.solid not in solid_names:
-                raise ValueError(f"probes.{i} ({probe.name}) observes solid '{probe.solid}', "
-                                 f"but the solids are {solid_names}")
-            if self.fluid is None and probe.kind not in ("deflection", "solid_energy"):
-                raise ValueError(f"probes.{i} ({probe.name}): a '{probe.kind}' probe needs fluid")
-            if probe.kind in ("deflection", "solid_pressure") or isinstance(probe, SurfaceProfileProbe) and probe.solid:
-                problem = checks.solid_probe_problem(self, i, probe, self.discretisation.dx_m)
-                if problem:
-                    raise ValueError(problem)
-        problem = checks.output_problem(self)
-        if problem:
+        for problem in cross_checks.problems(self):
             raise ValueError(problem)
-        if self.fluid is None:
-            return self
-        if self.fluid.formulation == "paper":             # the paper's integrator (its 1.1.2), no shifting
-            if "integrator" in self.time.model_fields_set and self.time.integrator != "predictor_corrector":
-                raise ValueError(f"fluid.formulation 'paper' steps with time.integrator 'predictor_corrector' "
-                                 f"(the paper's), not '{self.time.integrator}': drop time.integrator or use "
-                                 f"fluid.formulation 'default'")
-            if self.fluid.shifting is not None:
-                raise ValueError("fluid.formulation 'paper' has no particle shifting: set fluid.shifting to null "
-                                 "or use fluid.formulation 'default'")
-            self.time.integrator = "predictor_corrector"
-        d = self.discretisation
-        support = 2.0 * d.h_m
-        if d.resolved_wall_layers * d.dx_m < support - 1e-12:
-            raise ValueError(
-                f"discretisation.wall_layers: {d.resolved_wall_layers} layers x dx {d.dx_m} m = "
-                f"{d.resolved_wall_layers * d.dx_m:.4g} m is thinner than the kernel support 2h = {support:.4g} m; "
-                f"use at least {math.ceil(support / d.dx_m - 1e-9)} layers")
-        tank_box = self.tank.box
-        for i, block in enumerate(self.fluid.blocks):
-            if not tank_box.contains(block):
-                raise ValueError(f"fluid.blocks.{i} lies outside the tank {tank_box.model_dump()}")
-        for i, r in enumerate(d.refinement):
-            ratio = d.dx_m / r.dx_m
-            if round(ratio) not in (2, 4, 8, 16) or abs(ratio - round(ratio)) > 1e-9 * ratio:
-                raise ValueError(f"discretisation.refinement.{i}.dx_m = {r.dx_m} m: dx / dx_m = {ratio:.6g} must be "
-                                 f"2, 4, 8 or 16 (dx = {d.dx_m} m)")
-            margin = 4.0 * d.h_m          # the coarse water's support twice, between the bands and the walls
-            if not (tank_box.x_min_m + margin <= r.x_min_m and r.x_max_m <= tank_box.x_max_m - margin
-                    and tank_box.y_min_m + margin <= r.y_min_m):
-                raise ValueError(f"discretisation.refinement.{i}: the box must lie inside the tank at least "
-                                 f"{margin:.4g} m (two coarse kernel supports) from its walls")
-            movers = [b.name for b in self.bodies] + [s.name for s in self.solids]
-            if r.follows is not None and (r.follows not in movers or d.split_merge is None):
-                raise ValueError(f"discretisation.refinement.{i}.follows = '{r.follows}': must name a body or solid "
-                                 f"(here {movers}) and needs discretisation.split_merge")
-        if d.split_merge is not None and not d.refinement:
-            raise ValueError("discretisation.split_merge needs discretisation.refinement (a map of finer water)")
-        if d.refinement and self.fluid.shifting is not None:
-            raise ValueError("fluid.shifting is not available with discretisation.refinement (it assumes one spacing)")
-        names = [p.name for p in self.probes]
-        if len(set(names)) != len(names):
-            raise ValueError(f"probes: names must be unique, got {names}")
-        for i, probe in enumerate(self.probes):
-            if isinstance(probe, PressureProbe):
-                if not (tank_box.x_min_m <= probe.x_m <= tank_box.x_max_m
-                        and tank_box.y_min_m <= probe.y_m <= tank_box.y_max_m):
-                    raise ValueError(f"probes.{i} ({probe.name}) at ({probe.x_m}, {probe.y_m}) m is outside the tank")
-        fi, pi = self.output.field_interval_s, self.output.probe_interval_s
-        if fi is not None and abs(fi / pi - round(fi / pi)) > 1e-6:
-            raise ValueError(f"output.field_interval_s ({fi} s) must be a whole multiple of "
-                             f"output.probe_interval_s ({pi} s)")
-        body_names = [b.name for b in self.bodies]
-        if len(set(body_names)) != len(body_names):
-            raise ValueError(f"bodies: names must be unique, got {body_names}")
-        for i, body in enumerate(self.bodies):
-            xs = [body.x_m + v[0] for v in body.body_vertices()]
-            if min(xs) <= tank_box.x_min_m or max(xs) >= tank_box.x_max_m:
-                raise ValueError(f"bodies.{i} ({body.name}) spans x = {min(xs):.4g} .. {max(xs):.4g} m, "
-                                 f"outside the tank's {tank_box.x_min_m:g} .. {tank_box.x_max_m:g} m")
-        for i, probe in enumerate(self.probes):
-            if getattr(probe, "body", None) is not None and probe.body not in body_names:
-                raise ValueError(f"probes.{i} ({probe.name}) observes body '{probe.body}', "
-                                 f"but the bodies are {body_names}")
-            if isinstance(probe, (BodyPressureProbe, SurfaceProfileProbe)) and probe.body in body_names:
-                problem = checks.body_probe_problem(self, i, probe)
-                if problem:
-                    raise ValueError(problem)
-            if isinstance(probe, ImpulseProbe) and probe.target not in ["tank"] + body_names:
-                raise ValueError(f"probes.{i}.target = '{probe.target}': must be 'tank' or one of the bodies {body_names}")
-        columns = {c for p in self.probes for c in p.columns}
-        for i, ref in enumerate(self.references):
-            if ref.column not in columns:
-                raise ValueError(f"references.{i}.column '{ref.column}' is not a probe column; "
-                                 f"the probes give {sorted(columns)}")
         return self
 
     def expected_max_speed(self) -> float:

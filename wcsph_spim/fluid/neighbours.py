@@ -240,19 +240,6 @@ class CellGrid:
                         self.cell_start, self.cell_fill, self.sorted_index)
         return outside
 
-    def strips(self) -> tuple[int, int, int]:
-        """(first finest row, finest rows a strip, strips) of the row strips `fluid_rates` deals out:
-        strips as tall as the coarsest level's `reach` rows, starting `reach` coarsest rows below the
-        lowest particle, on whole coarsest rows."""
-        top = self.n_levels - 1
-        scale = 1 << top
-        lowest = min((int(self.levels_i[lv, CY_LO]) << lv) for lv in range(self.n_levels)
-                     if self.levels_i[lv, NWY] > 0) if self.n_cells else 0
-        first = max((lowest >> top) - self.reach, 0) * scale
-        highest = max(((int(self.levels_i[lv, CY_LO] + self.levels_i[lv, NWY])) << lv) for lv in range(self.n_levels))
-        rows = self.reach * scale
-        return first, rows, max((highest - first + rows - 1) // rows, 0)
-
     def args(self):
         """The lists as the positional arguments of the kernels that visit a particle's neighbours."""
         return (self.col_of, self.row_of, self.level_of, self.levels_i, self.levels_f, self.cell_start,
@@ -260,9 +247,23 @@ class CellGrid:
 
     def pair_args(self):
         """The same, and the strips, for `fluid_rates`."""
-        return self.args() + self.strips()
+        return self.args() + row_strips(self)
 
     def point_args(self):
         """The lists as the positional arguments of the kernels that visit the particles near a point."""
         return (self.x0, self.y0, 1.0 / self.cell_size, self.levels_i, self.levels_f, self.cell_start,
                 self.sorted_index)
+
+
+def row_strips(grid: CellGrid) -> tuple[int, int, int]:
+    """(first finest row, finest rows a strip, strips) of the row strips `fluid_rates` deals out:
+    strips as tall as the coarsest level's `reach` rows, starting `reach` coarsest rows below the
+    lowest particle, on whole coarsest rows."""
+    top = grid.n_levels - 1
+    scale = 1 << top
+    lowest = min((int(grid.levels_i[lv, CY_LO]) << lv) for lv in range(grid.n_levels)
+                 if grid.levels_i[lv, NWY] > 0) if grid.n_cells else 0
+    first = max((lowest >> top) - grid.reach, 0) * scale
+    highest = max(((int(grid.levels_i[lv, CY_LO] + grid.levels_i[lv, NWY])) << lv) for lv in range(grid.n_levels))
+    rows = grid.reach * scale
+    return first, rows, max((highest - first + rows - 1) // rows, 0)

@@ -32,17 +32,15 @@ class SolidFieldWriter(Checkpointed):
             h5.create_dataset("mesh/triangles", data=triangles.astype(np.int64))
 
     def write_frame(self, t_s: float, solid) -> None:
-        """`solid` is an ElasticSolid."""
+        """`solid` gives its nodal fields (ElasticSolid.frame_fields): 2D vectors written as 3D, a
+        scalar as it is."""
         k = len(self.times)
-        n = self.n_nodes
-        zeros = np.zeros((n, 1))
+        zeros = np.zeros((self.n_nodes, 1))
         with h5py.File(self.h5_path, "a") as h5:
             g = h5.create_group(f"frame_{k:06d}")
             g.attrs["time_s"] = t_s
-            g.create_dataset("position_m", data=np.hstack([solid.positions(), zeros]))
-            g.create_dataset("displacement_m", data=np.hstack([solid.u, zeros]))
-            g.create_dataset("velocity_m_per_s", data=np.hstack([solid.v, zeros]))
-            g.create_dataset("von_mises_Pa", data=solid.nodal_von_mises())
+            for name, values in solid.frame_fields().items():
+                g.create_dataset(name, data=np.hstack([values, zeros]) if values.ndim == 2 else values)
         self.times.append(t_s)
         self._write_index()
 

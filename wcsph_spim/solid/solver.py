@@ -57,7 +57,7 @@ class ElasticSolid(Checkpointed):
         self.free[self.fixed_nodes] = False
         self.strain_energy = internal_forces(self.u, self.domains.nodes, self.domains.gradients,
                                              self.domains.areas, self.lam, self.mu, self.f_int)
-        self.critical_dt = self._critical_dt()
+        self.critical_dt = critical_dt(self.mesh, self.domains, self.material, self.free, self.mass)
         self.substeps_last = 0
         self.external_work = 0.0           # work of the applied (fluid, pressure, point) loads [J/m]
         self.support_work = 0.0            # work of the support reactions (a moving carrier) [J/m]
@@ -67,18 +67,6 @@ class ElasticSolid(Checkpointed):
     def length_bound_dt(self) -> float:
         """NUMERICS.md bound 0.9 l_min / c_d, for comparison."""
         return 0.9 * self.mesh.smallest_height() / self.material.dilatational_wave_speed
-
-    def _critical_dt(self) -> float:
-        K = espim_stiffness(self.mesh, self.domains, self.material)
-        free_dofs = np.flatnonzero(np.repeat(self.free, 2))
-        Kf = K[free_dofs][:, free_dofs]
-        m = np.repeat(self.mass, 2)[free_dofs]
-        s = sp.diags(1.0 / np.sqrt(m))
-        A = (s @ Kf @ s).tocsc()
-        # a fixed start vector: ARPACK's random one makes the step differ in the last digits between runs
-        start = np.linspace(1.0, 2.0, A.shape[0])
-        w2 = eigsh(A, k=1, which="LA", return_eigenvectors=False, tol=1e-8, v0=start)[0]
-        return 2.0 / math.sqrt(w2)
 
     @property
     def stable_dt(self) -> float:
@@ -142,26 +130,49 @@ class ElasticSolid(Checkpointed):
     def positions(self) -> np.ndarray:
         return self.mesh.nodes + self.u
 
-    def smallest_jacobian(self) -> float:
-        x = self.positions()[self.mesh.triangles]
-        X = self.mesh.nodes[self.mesh.triangles]
-        cur = (x[:, 1, 0] - x[:, 0, 0]) * (x[:, 2, 1] - x[:, 0, 1]) - (x[:, 2, 0] - x[:, 0, 0]) * (x[:, 1, 1] - x[:, 0, 1])
-        ref = (X[:, 1, 0] - X[:, 0, 0]) * (X[:, 2, 1] - X[:, 0, 1]) - (X[:, 2, 0] - X[:, 0, 0]) * (X[:, 1, 1] - X[:, 0, 1])
-        return float((cur / ref).min())
+    def frame_fields(self) -> dict:
+        """The nodal fields of a solid frame (io/solid_fields.py), in SI units."""
+        return {"position_m": self.positions(), "displacement_m": self.u, "velocity_m_per_s": self.v,
+                "von_mises_Pa": nodal_von_mises(self)}
 
-    def nodal_von_mises(self) -> np.ndarray:
-        """Von Mises stress at the nodes: area-weighted mean of the adjacent smoothing domains [Pa]."""
-        d = self.domains
-        per_domain = np.empty(len(d.areas))
-        domain_von_mises(self.u, d.nodes, d.gradients, self.lam, self.mu, self.material.plane == "strain", per_domain)
-        num = np.zeros(len(self.mesh.nodes))
-        den = np.zeros(len(self.mesh.nodes))
-        for s in range(4):
-            nodes = d.nodes[:, s]
-            ok = nodes >= 0
-            np.add.at(num, nodes[ok], per_domain[ok] * d.areas[ok])
-            np.add.at(den, nodes[ok], d.areas[ok])
-        return num / np.maximum(den, 1e-300)
+def critical_dt(mesh: TriMesh, domains: SmoothingDomains, material: Material, free: np.ndarray,
+                mass: np.ndarray) -> float:
+    """2 / omega_max of the free dofs (NUMERICS-notes item 17): the largest eigenvalue of
+    M^-1/2 K M^-1/2 by ARPACK, from a fixed start vector (a random one makes the step differ in the
+    last digits between runs)."""
+    K = espim_stiffness(mesh, domains, material)
+    free_dofs = np.flatnonzero(np.repeat(free, 2))
+    Kf = K[free_dofs][:, free_dofs]
+    m = np.repeat(mass, 2)[free_dofs]
+    s = sp.diags(1.0 / np.sqrt(m))
+    A = (s @ Kf @ s).tocsc()
+    start = np.linspace(1.0, 2.0, A.shape[0])
+    w2 = eigsh(A, k=1, which="LA", return_eigenvectors=False, tol=1e-8, v0=start)[0]
+    return 2.0 / math.sqrt(w2)
+
+
+def smallest_jacobian(solid: ElasticSolid) -> float:
+    """The smallest det F over the triangles (area now over area at rest); <= 0: an inverted element."""
+    x = solid.positions()[solid.mesh.triangles]
+    X = solid.mesh.nodes[solid.mesh.triangles]
+    cur = (x[:, 1, 0] - x[:, 0, 0]) * (x[:, 2, 1] - x[:, 0, 1]) - (x[:, 2, 0] - x[:, 0, 0]) * (x[:, 1, 1] - x[:, 0, 1])
+    ref = (X[:, 1, 0] - X[:, 0, 0]) * (X[:, 2, 1] - X[:, 0, 1]) - (X[:, 2, 0] - X[:, 0, 0]) * (X[:, 1, 1] - X[:, 0, 1])
+    return float((cur / ref).min())
+
+
+def nodal_von_mises(solid: ElasticSolid) -> np.ndarray:
+    """Von Mises stress at the nodes: area-weighted mean of the adjacent smoothing domains [Pa]."""
+    d = solid.domains
+    per_domain = np.empty(len(d.areas))
+    domain_von_mises(solid.u, d.nodes, d.gradients, solid.lam, solid.mu, solid.material.plane == "strain", per_domain)
+    num = np.zeros(len(solid.mesh.nodes))
+    den = np.zeros(len(solid.mesh.nodes))
+    for s in range(4):
+        nodes = d.nodes[:, s]
+        ok = nodes >= 0
+        np.add.at(num, nodes[ok], per_domain[ok] * d.areas[ok])
+        np.add.at(den, nodes[ok], d.areas[ok])
+    return num / np.maximum(den, 1e-300)
 
 
 def solve_static(solid: ElasticSolid, f_ext: np.ndarray, load_steps: int = 10, tol: float = 1e-8,
