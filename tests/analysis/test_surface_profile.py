@@ -19,14 +19,16 @@ from wcsph_spim.errors import CaseError
 WEDGE = np.array([[0.0, 0.0], [0.25, 0.144338], [0.25, 0.3], [-0.25, 0.3], [-0.25, 0.144338]])
 
 
-def _fake_solver(n: int, seed: int):
-    """Water particles beside the wedge's faces pushing on it with random forces."""
+def _fake_solver(n: int, seed: int, group: int = 1):
+    """Water particles beside the wedge's faces pushing on dummy group `group` with random forces."""
     rng = np.random.default_rng(seed)
     x = rng.uniform(-0.25, 0.25, n)
     y = np.abs(x) * math.tan(math.radians(30.0)) - rng.uniform(0.0, 0.01, n)
     force = rng.normal(size=(n, 2))
-    state = SimpleNamespace(x=x, y=y, n_fluid=n)
-    return SimpleNamespace(state=state, group_forces_by_fluid=lambda group, out: force.copy()), force
+    state = SimpleNamespace(x=x, y=y, n_fluid=n, mass=np.ones(n))
+    group_accel = np.zeros((n, group + 1, 2))
+    group_accel[:, group] = -force               # readings.group_forces_by_fluid: -m_a group_accel[a, group]
+    return SimpleNamespace(state=state, rates=SimpleNamespace(group_accel=group_accel)), force
 
 
 @pytest.mark.parametrize("start,end", [((0.0, 0.0), (0.25, 0.144338)), ((0.0, 0.0), (-0.25, 0.144338)),
