@@ -78,3 +78,28 @@ def test_load_probes_tiling_the_outline_add_up_to_the_normal_part_of_the_body_fo
         normal_part += (by_fluid[edge == e] @ n).sum() * n
     assert np.abs(by_fluid).sum() > 0.0
     np.testing.assert_allclose(integrated, normal_part, rtol=1e-10, atol=1e-10 * np.abs(normal_part).max())
+
+
+def test_every_probe_kind_of_the_schema_has_an_observer_registered():
+    """A probe kind the case schema accepts but no observer builds would be silently dropped: the
+    registry must cover every kind (surface profiles are built into their own file)."""
+    import typing
+
+    from wcsph_spim.case.probe_schema import Probe, SurfaceProfileProbe
+    from wcsph_spim.observers.registry import BUILDERS
+
+    kinds = typing.get_args(typing.get_args(Probe)[0])
+    assert kinds and {k for k in kinds if k is not SurfaceProfileProbe} == set(BUILDERS)
+
+
+def test_a_probe_kind_without_an_observer_is_refused(cases_dir, monkeypatch):
+    from wcsph_spim.case.loader import load_case
+    from wcsph_spim.case.probe_schema import PressureProbe
+    from wcsph_spim.observers import registry
+    from wcsph_spim.scene import build_scene
+
+    loaded = load_case(cases_dir / "hydrostatic_tank.yaml", ["discretisation.dx_m=0.1"])
+    scene = build_scene(loaded.case, loaded.directory)
+    monkeypatch.delitem(registry.BUILDERS, PressureProbe)
+    with pytest.raises(TypeError, match="no observer is registered for kind PressureProbe"):
+        build_probes(scene)

@@ -32,8 +32,7 @@ from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint
 from .io.fields import ParticleFieldWriter
 from .io.probes_csv import ProbeCSV
 from .io.solid_fields import SolidFieldWriter
-from .observers import FieldRecorder, ProbeRecorder, build_probes
-from .surface_profiles import build_surface_profiles
+from .observers import FieldRecorder, ProbeRecorder, build_probes, build_surface_profiles
 from .adaptivity import SplitMerge
 from .scene import build_scene
 from .timeloop import TimeLoop

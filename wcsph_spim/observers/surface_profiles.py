@@ -6,12 +6,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .bodies.geometry import outline_tiles
-from .case.schema import SurfaceProfileProbe
-from .fluid.solver import FluidSolver
-from .observers import BodyLoadProbes, SolidLoadValue, face_segments
-from .scene import Scene
-from .errors import CaseError
+from ..bodies.geometry import outline_tiles
+from ..case.probe_schema import SurfaceProfileProbe
+from ..errors import CaseError
+from ..fluid.solver import FluidSolver
+from ..scene import Scene
+from .body_probes import BodyLoadProbes
+from .solid_probes import SolidLoadValue, face_segments
 
 
 @dataclass
