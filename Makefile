@@ -2,7 +2,7 @@
 #   make run    create .venv if missing, install, run a case (CASE=..., ARGS=...), replacing
 #               its earlier run in runs/<case name>/ (the command itself refuses to without --overwrite)
 #   make test   create .venv if missing, install, check the import layers (pyproject.toml), run the fast test suite
-#   make validate   the slow validation runs (figures in VALIDATION.md)
+#   make validate   the slow validation runs; writes VALIDATION.md's opening table from them
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -39,7 +39,8 @@ test: $(STAMP) $(NUMBA_STAMP)
 	$(BIN)/python -m pytest -q
 
 validate: $(STAMP) $(NUMBA_STAMP)
-	$(BIN)/python -m pytest -q -m slow
+	$(BIN)/python -m pytest -q -m slow --bar-report runs/validation/report.json; status=$$?; \
+	$(BIN)/python -m tests.validation.report runs/validation/report.json; exit $$status
 
 bench: $(STAMP) $(NUMBA_STAMP)
 	$(BIN)/python scripts/bench_fluid.py --breakdown

@@ -36,3 +36,16 @@ def test_every_relative_link_in_the_docs_resolves():
             if not (page.parent / target).exists():
                 broken.append(f"{page.name}: {target}")
     assert broken == []
+
+
+def test_validation_opens_with_the_table_of_the_last_validation_report():
+    """VALIDATION.md's opening table is what `make validate` wrote from its runs
+    (tests/validation/last_report.json), not edited by hand."""
+    import json
+
+    from tests.validation.report import LAST, block, page_block
+
+    rows = json.loads(LAST.read_text())
+    assert rows and all(r["met"] in ("yes", "no") for r in rows), "a bar test erred in the last report"
+    assert page_block((ROOT / "VALIDATION.md").read_text()) == block(rows), \
+        "run `make validate` (it writes the table), or `python -m tests.validation.report tests/validation/last_report.json`"

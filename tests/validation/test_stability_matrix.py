@@ -11,10 +11,14 @@ from wcsph_spim.cli import app
 pytestmark = pytest.mark.slow
 
 
-def test_stability_matrix_has_no_uncaught_blow_up(tmp_path):
+@pytest.mark.bar(case="stability matrix (case 3 variants)", quantity="11 stiff and extreme scenarios",
+                 reference="stable, or caught by a named guard", bar="every one", command="wcsph-spim stability")
+def test_stability_matrix_has_no_uncaught_blow_up(tmp_path, record_property):
     result = CliRunner().invoke(app, ["stability", "--out", str(tmp_path)])
     assert result.exit_code == 0, result.output
     table = (tmp_path / "stability.md").read_text()
+    outcomes = [line.split("|")[3].strip().split(":")[0].split(" (")[0] for line in table.splitlines()[2:] if line.startswith("|")]
+    record_property("ours", ", ".join(f"{outcomes.count(o)} {o}" for o in sorted(set(outcomes))))
     assert "UNCAUGHT" not in table
     rows = {line.split("|")[1].strip(): line for line in table.splitlines()[2:]}
     assert "caught" in rows["fixed_dt_too_large"] or "refused" in rows["fixed_dt_too_large"]

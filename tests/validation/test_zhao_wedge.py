@@ -38,22 +38,31 @@ def zhao(tmp_path_factory):
 
 
 DX = [0.01, 0.005]
-PEAK = ("the peak force is 30.8-30.9 kN/m, 19 % above the measured 25.8 kN/m (bar +- 10 %), where 2D generalized "
+PEAK = ("the peak force is 30.3-30.9 kN/m, 17-20 % above the measured 25.8 kN/m (bar +- 10 %), where 2D generalized "
         "Wagner is itself 8.5 % above it (VALIDATION.md, case 1)")
-VELOCITY = ("V(15 ms) is 5.07-5.09 m/s against the measured 5.35 +- 0.1 m/s; the measured force itself integrates "
+VELOCITY = ("V(15 ms) is 5.07-5.08 m/s against the measured 5.35 +- 0.1 m/s; the measured force itself integrates "
             "to 5.26 m/s (VALIDATION.md, case 1)")
 
 
+@pytest.mark.bar(case="Zhao drop (case 1)", quantity="peak of the 1 ms mean force", reference="25.8 kN/m (Zhao et al. 1996)",
+                 bar="10 %", command="wcsph-spim run cases/zhao_wedge.yaml --dx DX")
 @pytest.mark.parametrize("dx", spacings(DX, {0.01: PEAK, 0.005: PEAK}))
-def test_zhao_peak_force_matches_the_experiment(zhao, dx):
+def test_zhao_peak_force_matches_the_experiment(zhao, dx, record_property):
+    record_property("ours", f"{zhao(dx)[1] / 1e3:.1f} kN/m ({zhao(dx)[1] / 25.8e3 - 1:+.1%})")
     assert zhao(dx)[1] == pytest.approx(25.8e3, rel=0.10)
 
 
+@pytest.mark.bar(case="Zhao drop (case 1)", quantity="time of the force peak", reference="14.5 ms (Zhao et al. 1996)",
+                 bar="2 ms", command="wcsph-spim run cases/zhao_wedge.yaml --dx DX")
 @pytest.mark.parametrize("dx", spacings(DX))
-def test_zhao_peak_force_time_matches_the_experiment(zhao, dx):
+def test_zhao_peak_force_time_matches_the_experiment(zhao, dx, record_property):
+    record_property("ours", f"{zhao(dx)[2] * 1e3:.1f} ms")
     assert zhao(dx)[2] == pytest.approx(0.0145, abs=0.002)
 
 
+@pytest.mark.bar(case="Zhao drop (case 1)", quantity="drop velocity at 15 ms", reference="5.35 m/s (Zhao et al. 1996)",
+                 bar="0.1 m/s", command="wcsph-spim run cases/zhao_wedge.yaml --dx DX")
 @pytest.mark.parametrize("dx", spacings(DX, {0.01: VELOCITY, 0.005: VELOCITY}))
-def test_zhao_drop_velocity_at_15_ms_matches_the_experiment(zhao, dx):
+def test_zhao_drop_velocity_at_15_ms_matches_the_experiment(zhao, dx, record_property):
+    record_property("ours", f"{zhao(dx)[3]:.2f} m/s")
     assert zhao(dx)[3] == pytest.approx(5.35, abs=0.1)
