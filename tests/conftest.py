@@ -20,6 +20,18 @@ def bar_not_met(numbers: str):
     return pytest.mark.xfail(strict=True, reason=f"bar not met: {numbers}")
 
 
+def once_per_key(build):
+    """get(key) -> build(key), built the first time a key is asked for: a module's runs, one per
+    spacing or variant, shared by the tests of each bar."""
+    runs = {}
+
+    def get(key):
+        if key not in runs:
+            runs[key] = build(key)
+        return runs[key]
+    return get
+
+
 def spacings(values, unmet: dict | None = None) -> list:
     """Parameters dx (ids dx0.01, ...) for a bar checked at several spacings: those in `unmet` carry
     `bar_not_met` with their numbers."""

@@ -26,20 +26,16 @@ SHIFTING_COARSE_TANK = bar_not_met(
 def still_tank(tmp_path_factory):
     """still_tank(variant) -> (loaded, result, history): the still column with an integrator, and
     with particle shifting ("...+shifting"), one run per variant, kept."""
-    from tests.conftest import CASES
-
-    runs = {}
+    from tests.conftest import CASES, once_per_key
 
     def run(variant):
-        if variant not in runs:
-            integrator, _, shifting = variant.partition("+")
-            loaded = load_case(CASES / "hydrostatic_tank.yaml",
-                               ["discretisation.dx_m=0.05", "probes.0.y_m=0.05", "output.field_interval_s=null",
-                                f"time.integrator={integrator}", f"fluid.shifting={'{}' if shifting else 'null'}"])
-            result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
-            runs[variant] = loaded, result, read_probe_csv(result.out_dir / "probes.csv")
-        return runs[variant]
-    return run
+        integrator, _, shifting = variant.partition("+")
+        loaded = load_case(CASES / "hydrostatic_tank.yaml",
+                           ["discretisation.dx_m=0.05", "probes.0.y_m=0.05", "output.field_interval_s=null",
+                            f"time.integrator={integrator}", f"fluid.shifting={'{}' if shifting else 'null'}"])
+        result = run_case(loaded, tmp_path_factory.mktemp("hydrostatic"))
+        return loaded, result, read_probe_csv(result.out_dir / "probes.csv")
+    return once_per_key(run)
 
 
 PEC, PC, SHIFTED = "predict_evaluate_correct", "predictor_corrector", "predict_evaluate_correct+shifting"

@@ -5,7 +5,7 @@ yet met are strict xfails stating the numbers (tests/conftest.py::bar_not_met, o
 import numpy as np
 import pytest
 
-from tests.conftest import CASES, spacings
+from tests.conftest import CASES, once_per_key, spacings
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
 from wcsph_spim.runner import run_case
@@ -18,18 +18,14 @@ DX = [0.01, 0.005]
 @pytest.fixture(scope="module")
 def scolan(tmp_path_factory):
     """scolan(dx) -> (dx, errors by (column, reference), probe history): one run per dx, kept."""
-    runs = {}
-
     def run(dx):
-        if dx not in runs:
-            out = tmp_path_factory.mktemp(f"scolan_{dx}")
-            result = run_case(load_case(CASES / "scolan_wedge.yaml", [f"discretisation.dx_m={dx}",
-                                                                      "output.field_interval_s=null"]), out)
-            assert result.completed
-            errors = {(e["column"], e["reference"]): e for e in result.summary["errors"]}
-            runs[dx] = dx, errors, read_probe_csv(out / "probes.csv")
-        return runs[dx]
-    return run
+        out = tmp_path_factory.mktemp(f"scolan_{dx}")
+        result = run_case(load_case(CASES / "scolan_wedge.yaml", [f"discretisation.dx_m={dx}",
+                                                                  "output.field_interval_s=null"]), out)
+        assert result.completed
+        errors = {(e["column"], e["reference"]): e for e in result.summary["errors"]}
+        return dx, errors, read_probe_csv(out / "probes.csv")
+    return once_per_key(run)
 
 
 @pytest.mark.bar(case="Scolan wedge (case 3)", quantity="B deflection, relative L2 0.3-2.2 ms", reference="semi-analytical (Scolan-type)", bar="10 %",

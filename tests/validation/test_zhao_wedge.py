@@ -5,7 +5,7 @@ not met are strict xfails stating the numbers (tests/conftest.py::bar_not_met, o
 import numpy as np
 import pytest
 
-from tests.conftest import CASES, spacings
+from tests.conftest import CASES, once_per_key, spacings
 from tests.test_rigid_bodies import running_mean
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.io.probes_csv import read_probe_csv
@@ -17,24 +17,20 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def zhao(tmp_path_factory):
     """zhao(dx) -> (dx, peak of the 1 ms mean force, its time, V(15 ms)): one run per dx, kept."""
-    runs = {}
-
     def run(dx):
-        if dx not in runs:
-            out = tmp_path_factory.mktemp(f"zhao_{dx}")
-            result = run_case(load_case(CASES / "zhao_wedge.yaml", [f"discretisation.dx_m={dx}",
-                                                                    "output.field_interval_s=null"]), out)
-            assert result.completed
-            h = read_probe_csv(out / "probes.csv")
-            t = h["time_s"]
-            force = running_mean(t, h["body_force_y_N_per_m"], 1e-3)   # the measured curve is a by-eye reading
-            i = int(np.argmax(force))
-            v15 = -np.interp(0.015, t, h["body_velocity_y_m_per_s"])
-            print(f"dx = {dx}: peak {force[i]:.0f} N/m at {1e3 * t[i]:.2f} ms, V(15 ms) = {v15:.3f} m/s, "
-                  f"wall {result.summary['wall_time_s']:.0f} s")
-            runs[dx] = dx, force[i], t[i], v15
-        return runs[dx]
-    return run
+        out = tmp_path_factory.mktemp(f"zhao_{dx}")
+        result = run_case(load_case(CASES / "zhao_wedge.yaml", [f"discretisation.dx_m={dx}",
+                                                                "output.field_interval_s=null"]), out)
+        assert result.completed
+        h = read_probe_csv(out / "probes.csv")
+        t = h["time_s"]
+        force = running_mean(t, h["body_force_y_N_per_m"], 1e-3)   # the measured curve is a by-eye reading
+        i = int(np.argmax(force))
+        v15 = -np.interp(0.015, t, h["body_velocity_y_m_per_s"])
+        print(f"dx = {dx}: peak {force[i]:.0f} N/m at {1e3 * t[i]:.2f} ms, V(15 ms) = {v15:.3f} m/s, "
+              f"wall {result.summary['wall_time_s']:.0f} s")
+        return dx, force[i], t[i], v15
+    return once_per_key(run)
 
 
 DX = [0.01, 0.005]
