@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Callable, Protocol
 
 import numpy as np
@@ -30,8 +30,6 @@ class Observer(Protocol):
 
 @dataclass
 class LoopStats(Checkpointed):
-    CHECKPOINT_FIELDS = ('steps', 'dt_min_s', 'dt_max_s', 'max_density_deviation', 'max_density_deviation_all', 'max_penetrations', 'min_jacobian', 'max_solid_substeps', 'wall_time_s', 't_s')
-
     steps: int = 0
     dt_min_s: float = math.inf
     dt_max_s: float = 0.0
@@ -48,6 +46,9 @@ class LoopStats(Checkpointed):
         self.steps = step
         self.dt_min_s = min(self.dt_min_s, dt)
         self.dt_max_s = max(self.dt_max_s, dt)
+
+
+LoopStats.CHECKPOINT_FIELDS = tuple(f.name for f in fields(LoopStats))   # every statistic is the run's state
 
 
 @dataclass

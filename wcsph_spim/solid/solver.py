@@ -29,7 +29,8 @@ from ..core import Checkpointed
 
 @dataclass
 class ElasticSolid(Checkpointed):
-    CHECKPOINT_FIELDS = ('u', 'v', 'f_int', 't', '_started', 'substeps_last', 'external_work', 'support_work', 'strain_energy')
+    CHECKPOINT_FIELDS = ('u', 'v', 'f_int', 't', '_started', 'substeps_last', 'external_work', 'support_work',
+                         'strain_energy')
 
     mesh: TriMesh
     material: Material
