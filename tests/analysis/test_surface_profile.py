@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from wcsph_spim.analysis.surface_profile import envelope, profile_peak, self_similar_profile
+from wcsph_spim.analysis.surface_profile import envelope, profile_peak, running_mean, self_similar_profile
 from wcsph_spim.bodies.geometry import OutlineWindowSet, outline_tiles, outline_window
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.observers import BodyLoadProbes
@@ -69,6 +69,23 @@ def test_envelope_gives_each_windows_largest_pressure_and_its_time():
     assert peak.tolist() == [4.0, 6.0] and when.tolist() == [1.0, 2.0]
 
 
+def test_filtered_envelope_removes_a_one_sample_spike_and_keeps_a_root_passing_a_window():
+    # case 3's scales: dx 0.005, c0 1500 m/s (filter 4 dx / c0 = 13.3 us), samples every 2 us; a
+    # jet root at c' = 170 m/s passes a 10 mm window in 59 us: its peak (half-width 30 us) must stay,
+    # a water-hammer spike of one particle (one sample) must go
+    t = np.arange(0.0, 1e-3, 2e-6)
+    root = 30e6 * np.exp(-0.5 * ((t - 5e-4) / 30e-6) ** 2)
+    spiked = root.copy()
+    spiked[100] += 60e6                                     # 2 us, 0.3 ms before the root
+    filtered = running_mean(t, np.column_stack([root, spiked]), 4 * 0.005 / 1500.0)
+    assert filtered[:, 0].max() == pytest.approx(30e6, rel=0.01)       # the root's peak kept within 1 %
+    assert filtered[:, 1].max() == pytest.approx(30e6, rel=0.01)       # the spike no longer the envelope
+    assert spiked.max() == pytest.approx(60e6, rel=0.01)
+    # a width below the sample interval leaves the samples as they are; NaN (dry) reads as zero load
+    same = running_mean(t[:4], np.array([[1.0], [np.nan], [3.0], [4.0]]), 1e-6)
+    assert same[:, 0].tolist() == [1.0, 0.0, 3.0, 4.0]
+
+
 def test_self_similar_profile_and_its_peak_recover_a_known_profile():
     """A pressure history built from a known Cp(z / V t) (peak 6.927 at 0.4243, as the 30 deg
     similarity solution) sampled by windows of 1.25 mm over 5-12.5 ms: the mean profile and the
@@ -121,7 +138,11 @@ def test_wedge_similarity_run_writes_profiles_envelopes_and_the_peak_against_the
     assert entry["peak_reference"] == 6.927 and entry["height_reference"] == 0.4243
     assert math.isfinite(entry["peak_simulated"]) and right["self_similar"]["entry_speed_spread"] == 0.0
     env = np.loadtxt(tmp_path / "r" / "surface_right_face_envelope.csv", delimiter=",", ndmin=2)
-    assert env.shape == (40, 5) and env[:, 3].max() == pytest.approx(right["peak_pressure_Pa"])
+    assert env.shape == (40, 7) and env[:, 3].max() == pytest.approx(right["peak_pressure_Pa"])
+    # the filtered envelope, 4 dx / c0 at the finest dx, beside the raw one and never above it
+    assert right["filter_time_s"] == pytest.approx(4 * 0.01 / 200.0) and right["measure"] == "load"   # the box, c0
+    assert env[:, 5].max() == pytest.approx(right["peak_filtered_pressure_Pa"])
+    assert np.all(env[:, 5] <= env[:, 3] + 1e-6)
     # the symmetric wedge: the two faces' profiles agree in the mean
     left = s["surfaces"]["left_face"]["self_similar"]["peak_cp"]
     assert left == pytest.approx(right["self_similar"]["peak_cp"], rel=0.1)

@@ -109,6 +109,17 @@ def test_advance_subcycles_at_the_stable_step():
     assert n == 11 and solid.t == pytest.approx(10.5 * solid.stable_dt)
 
 
+def test_a_mesh_held_at_every_node_has_no_step_limit_and_rides_its_carrier():
+    # ARPACK refused a mesh with no free dofs (k >= N): the piston whose nodes are all clamped
+    mesh = plate(0.2, 0.02, 0.005)
+    solid = ElasticSolid(mesh=mesh, material=Material(RHO, E, NU), fixed_nodes=mesh.node_sets["all"],
+                         carrier=Carrier(np.array([0.0, -2.0])))
+    assert solid.critical_dt == np.inf
+    assert solid.advance(1e-3, np.ones_like(solid.u)) == 1
+    np.testing.assert_allclose(solid.u[:, 1], -2e-3, rtol=1e-12)
+    np.testing.assert_allclose(solid.u[:, 0], 0.0, atol=1e-15)
+
+
 def test_a_plate_riding_a_carrier_translates_rigidly_with_zero_deflection(tmp_path):
     loaded = load_case(CASES / "clamped_plate_vibration.yaml", [
         "solids.0.loads=[]", "solids.0.carrier_velocity_m_per_s=[0.0, -30.0]", "time.end_time_s=0.001",

@@ -67,6 +67,26 @@ def envelope(t_s: np.ndarray, pressure: np.ndarray) -> tuple[np.ndarray, np.ndar
     return np.where(np.isfinite(peak), peak, np.nan), t_s[at]
 
 
+def running_mean(t_s: np.ndarray, pressure: np.ndarray, width_s: float) -> np.ndarray:
+    """Each column's centred running mean over `width_s` [Pa]: at every sample the mean of the
+    samples within +-width_s / 2 of it (fewer at the ends of the run; the samples as they are when
+    the width is below the sample interval). NaN (a dry window) counts as zero load."""
+    filled = np.where(np.isfinite(pressure), pressure, 0.0)
+    summed = np.vstack([np.zeros((1, filled.shape[1])), np.cumsum(filled, axis=0)])
+    lo = np.searchsorted(t_s, t_s - 0.5 * width_s * (1.0 + 1e-9), side="left")
+    hi = np.searchsorted(t_s, t_s + 0.5 * width_s * (1.0 + 1e-9), side="right")
+    return (summed[hi] - summed[lo]) / (hi - lo)[:, None]
+
+
+def filter_time_s(case, probe) -> float:
+    """The filtered envelope's running-mean width [s]: the probe's, or 4 dx / c0 at the finest dx."""
+    if probe.filter_time_s is not None:
+        return probe.filter_time_s
+    d = case.discretisation
+    dx_min = min([d.dx_m] + [box.dx_m for box in d.refinement])
+    return 4.0 * dx_min / case.fluid.sound_speed_m_per_s
+
+
 def self_similar_profile(pressure: np.ndarray, height_m: np.ndarray, depth_m: np.ndarray, speed_m_per_s: np.ndarray,
                          rho_kg_per_m3: float, bin_width: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(bin centres of z / (V t), mean Cp, samples per bin) from pressure[sample, window], each
@@ -136,14 +156,25 @@ def surface_results(loaded, out_dir: Path) -> tuple[dict, list[dict]]:
         p = np.column_stack([history[c] for c in probe.profile_columns[: probe.windows]])
         s, x, y = probe.window_centres_m()
         peak, when = envelope(t, p)
-        _write_csv(out_dir / f"surface_{probe.name}_envelope.csv", ["s_m", "x_m", "y_m", "peak_pressure_Pa", "time_s"],
-                   [s, x, y, peak, when], f"surface_profile '{probe.name}': each window's largest load pressure over "
-                   f"the run and its time from first contact; s along the stretch from start_m, x, y in "
-                   f"{'body' if probe.body else 'undeformed solid'} coordinates")
+        width = filter_time_s(case, probe)
+        peak_f, when_f = envelope(t, running_mean(t, p, width))
+        _write_csv(out_dir / f"surface_{probe.name}_envelope.csv",
+                   ["s_m", "x_m", "y_m", "peak_pressure_Pa", "time_s", "peak_filtered_pressure_Pa", "time_filtered_s"],
+                   [s, x, y, peak, when, peak_f, when_f],
+                   f"surface_profile '{probe.name}': each window's largest load pressure over the run and its time "
+                   f"from first contact, raw and after a centred running mean over {width:.4g} s (filter_time_s); "
+                   f"s along the stretch from start_m, x, y in {'body' if probe.body else 'undeformed solid'} coordinates")
         best = int(np.nanargmax(peak)) if np.isfinite(peak).any() else 0
+        best_f = int(np.nanargmax(peak_f)) if np.isfinite(peak_f).any() else 0
         out = {"file": probe.file_name, "windows": probe.windows, "window_m": probe.length_m / probe.windows,
-               "peak_pressure_Pa": float(peak[best]), "peak_s_m": float(s[best]), "peak_x_m": float(x[best]),
-               "peak_y_m": float(y[best]), "peak_time_s": float(when[best])}
+               "measure": "load", "peak_pressure_Pa": float(peak[best]), "peak_s_m": float(s[best]),
+               "peak_x_m": float(x[best]), "peak_y_m": float(y[best]), "peak_time_s": float(when[best]),
+               "filter_time_s": width, "peak_filtered_pressure_Pa": float(peak_f[best_f]),
+               "peak_filtered_s_m": float(s[best_f]), "peak_filtered_time_s": float(when_f[best_f])}
+        interval = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+        if interval and width < 2.0 * interval:
+            out["filter_note"] = (f"filter_time_s {width:.3g} s is shorter than two sample intervals ({interval:.3g} s): "
+                                  f"the filtered envelope is the raw one; sample more often (output.probe_interval_s)")
         if probe.self_similar is not None:
             ss = probe.self_similar
             body = next(b for b in case.bodies if b.name == probe.body)

@@ -228,6 +228,11 @@ class SurfaceProfileProbe(ProbeBase):
     windows: int = Field(description="load windows tiling the stretch [-]", ge=1, le=4000)
     self_similar: Optional[SelfSimilarProfile] = Field(
         None, description="with body: the mean self-similar profile Cp(z / V t) over a time window")
+    filter_time_s: Optional[float] = Field(
+        None, description="the filtered envelope's running mean over each window's history [s], written beside the "
+        "raw envelope; null: 4 dx / c0 with the finest dx, which removes a one-particle water-hammer spike (about "
+        "dx / c0 long) and keeps a peak the jet root carries past a window (its length / the root's speed)",
+        gt=0.0, le=1.0)
 
     @model_validator(mode="after")
     def _one_surface(self):

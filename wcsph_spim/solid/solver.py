@@ -155,13 +155,17 @@ def critical_dt(mesh: TriMesh, domains: SmoothingDomains, material: Material, fr
                 mass: np.ndarray) -> float:
     """2 / omega_max of the free dofs (NUMERICS-notes item 17): the largest eigenvalue of
     M^-1/2 K M^-1/2 by ARPACK, from a fixed start vector (a random one makes the step differ in the
-    last digits between runs)."""
-    K = espim_stiffness(mesh, domains, material)
+    last digits between runs). A mesh held at every node moves with its carrier alone: no step limit."""
     free_dofs = np.flatnonzero(np.repeat(free, 2))
+    if free_dofs.size == 0:
+        return math.inf
+    K = espim_stiffness(mesh, domains, material)
     Kf = K[free_dofs][:, free_dofs]
     m = np.repeat(mass, 2)[free_dofs]
     s = sp.diags(1.0 / np.sqrt(m))
     A = (s @ Kf @ s).tocsc()
+    if A.shape[0] < 3:                      # ARPACK needs more dofs than eigenvalues + 1
+        return 2.0 / math.sqrt(float(np.linalg.eigvalsh(A.toarray()).max()))
     start = np.linspace(1.0, 2.0, A.shape[0])
     w2 = eigsh(A, k=1, which="LA", return_eigenvectors=False, tol=1e-8, v0=start)[0]
     return 2.0 / math.sqrt(w2)
