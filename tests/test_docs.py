@@ -49,3 +49,8 @@ def test_validation_opens_with_the_table_of_the_last_validation_report():
     assert rows and all(r["met"] in ("yes", "no") for r in rows), "a bar test erred in the last report"
     assert page_block((ROOT / "VALIDATION.md").read_text()) == block(rows), \
         "run `make validate` (it writes the table), or `python -m tests.validation.report tests/validation/last_report.json`"
+
+
+def test_the_readme_reads_on_a_screen_no_line_longer_than_200_characters():
+    long = [n for n, line in enumerate((ROOT / "README.md").read_text().splitlines(), 1) if len(line) > 200]
+    assert long == [], f"README.md lines {long}: move long reference rows to docs/usage.md"

@@ -11,3 +11,14 @@ for _name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     _os.environ.setdefault(_name, "1")
 
 __version__ = "0.1.0"
+
+__all__ = ["load_case", "run", "open_run", "Run"]
+
+
+def __getattr__(name):
+    """The Python API (api.py), imported on first use: `import wcsph_spim` loads no numerics."""
+    if name in __all__:
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'wcsph_spim' has no attribute {name!r}")
