@@ -189,6 +189,9 @@ def test_a_shipped_case_runs_by_name_from_any_folder(tmp_path, monkeypatch):
     assert result.exit_code == 0 and "name: hydrostatic_tank" in result.output
     missing = runner.invoke(app, ["validate", "no_such_case"])
     assert missing.exit_code == 2 and "scolan_wedge" in missing.output
+    # a field error in a case found by name is about the field, not about which cases there are
+    wrong = runner.invoke(app, ["validate", "hydrostatic_tank", "--set", "fluid.sound_speed=3"])
+    assert wrong.exit_code == 2 and "sound_speed_m_per_s" in wrong.output and "scolan_wedge" not in wrong.output
 
 
 def test_convergence_takes_an_end_time(cases_dir, tmp_path):

@@ -285,8 +285,8 @@ def run_case(loaded: LoadedCase, out_dir: Path, progress: Callable[[float, int],
     case = loaded.case
     started = time.time()
     if not resume and not overwrite and earlier_run(out_dir):
-        raise CaseError(f"{out_dir} holds an earlier run ({', '.join(earlier_run(out_dir))}); it is not replaced "
-                        f"without --overwrite; continue it with --resume {out_dir}, or give another --out")
+        raise CaseError(f"{out_dir} holds an earlier run ({', '.join(earlier_run(out_dir))}): give --overwrite to "
+                        f"replace it, --resume {out_dir} to continue it, or another --out")
     payload = _resume_payload(loaded, out_dir) if resume else None
     scene, probes, solver = _build(loaded)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -28,7 +28,18 @@ def test_unknown_key_is_rejected_with_its_path(tmp_path, cases_dir):
     with pytest.raises(CaseError) as exc:
         load_case(path)
     msg = str(exc.value)
-    assert str(path) in msg and "fluid.viscosity_typo" in msg and "Extra inputs are not permitted" in msg
+    assert str(path) in msg and "fluid.viscosity_typo" in msg and "no such field" in msg
+
+
+def test_a_misspelt_key_is_refused_naming_the_field_that_was_meant(cases_dir):
+    with pytest.raises(CaseError, match=r"fluid\.sound_speed = 3 \(from --set\): no such field; did you mean "
+                                        r"'sound_speed_m_per_s'\?$"):
+        load_case(cases_dir / "hydrostatic_tank.yaml", ["fluid.sound_speed=3"])
+    # a union's member is found by its kind: a free fall's fields, not a prescribed motion's
+    with pytest.raises(CaseError, match=r"no such field; did you mean 'mass_kg_per_m'\?"):
+        load_case(cases_dir / "floating_box.yaml", ["bodies.0.motion.mass_kg=40"])
+    with pytest.raises(CaseError, match=r"probes\.0\.x = 1 \(from --set\): no such field; did you mean 'x_m'\?"):
+        load_case(cases_dir / "hydrostatic_tank.yaml", ["probes.0.x=1"])
 
 
 def test_negative_density_names_the_field_value_and_range(tmp_path, cases_dir):
@@ -87,7 +98,7 @@ def test_override_sets_nested_and_list_fields(cases_dir):
 
 
 def test_override_of_unknown_path_is_rejected(cases_dir):
-    with pytest.raises(CaseError, match=r"time\.end_tme_s.*\(from --set\).*Extra inputs"):
+    with pytest.raises(CaseError, match=r"time\.end_tme_s.*\(from --set\).*no such field; did you mean 'end_time_s'"):
         load_case(cases_dir / "hydrostatic_tank.yaml", ["time.end_tme_s=1"])
     with pytest.raises(CaseError, match="index 9 is out of range"):
         load_case(cases_dir / "hydrostatic_tank.yaml", ["probes.9.x_m=1"])

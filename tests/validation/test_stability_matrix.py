@@ -3,6 +3,8 @@ refused; none blows up unnoticed; the near-rigid wedge matches the rigid one wit
 
 from __future__ import annotations
 
+import csv
+
 import pytest
 from typer.testing import CliRunner
 
@@ -23,3 +25,7 @@ def test_stability_matrix_has_no_uncaught_blow_up(tmp_path, record_property):
     rows = {line.split("|")[1].strip(): line for line in table.splitlines()[2:]}
     assert "caught" in rows["fixed_dt_too_large"] or "refused" in rows["fixed_dt_too_large"]
     assert "stable" in rows["baseline"] and "stable" in rows["near_rigid_E1000"]
+    # the promise of the docstring, stated here and not only through the command's exit code
+    with open(tmp_path / "stability.csv", newline="") as fh:
+        near_rigid = next(r for r in csv.DictReader(fh) if r["scenario"] == "near_rigid_E1000")
+    assert abs(float(near_rigid["rigid_difference"])) < 0.05, near_rigid

@@ -7,6 +7,7 @@ what is allowed, so the command line can print it and exit 2 without a traceback
 from __future__ import annotations
 
 import hashlib
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -92,8 +93,6 @@ def _field_info(model: type[BaseModel], loc: tuple) -> Any:
 
 
 def _inner_model(annotation: Any) -> Any:
-    import typing
-
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return annotation
     for arg in typing.get_args(annotation):
@@ -117,6 +116,42 @@ def _allowed(info: Any) -> str:
     return text
 
 
+def _models_in(annotation: Any) -> list:
+    """Every model an annotation can hold (the members of a union, through lists and Optional)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in typing.get_args(annotation) for m in _models_in(arg)]
+
+
+def _fields_at(loc: tuple) -> list[str]:
+    """The field names of the section an error location ends in; a union's member is picked by the
+    tag pydantic puts in the location (a probe's or a motion's kind)."""
+    models: list = [Case]
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        tagged = [m for m in models if "kind" in m.model_fields and part in typing.get_args(m.model_fields["kind"].annotation)]
+        if tagged:
+            models = tagged
+            continue
+        owner = next((m for m in models if part in m.model_fields), None)
+        if owner is None:
+            return []
+        models = _models_in(owner.model_fields[part].annotation)
+    return list(models[0].model_fields) if len(models) == 1 else []
+
+
+def _unknown_field(loc: tuple) -> str:
+    """'no such field' with the nearest names the section has (a misspelt key is never ignored)."""
+    import difflib
+
+    names = _fields_at(loc[:-1])
+    near = difflib.get_close_matches(str(loc[-1]), names, n=3, cutoff=0.5)
+    if near:
+        return f"no such field; did you mean {' or '.join(repr(n) for n in near)}?"
+    return "no such field" + (f" (the section has {', '.join(names)})" if names else "")
+
+
 def format_validation_error(exc: ValidationError, source: str, override_paths: set[str]) -> str:
     lines = [f"{source}: the case is not valid ({exc.error_count()} error{'s' * (exc.error_count() > 1)}):"]
     for err in exc.errors():
@@ -127,6 +162,8 @@ def format_validation_error(exc: ValidationError, source: str, override_paths: s
         given_text = "" if isinstance(given, dict) else f" = {given!r}"
         msg = err["msg"].removeprefix("Value error, ")
         allowed = _allowed(_field_info(Case, loc))
+        if err["type"] == "extra_forbidden":
+            msg, allowed = _unknown_field(err["loc"]), ""
         lines.append(f"  {path}{given_text}{origin}: {msg}" + (f" [{allowed}]" if allowed else ""))
     return "\n".join(lines)
 

@@ -37,10 +37,11 @@ def _load(case: Path, sets: Optional[List[str]], dx: Optional[float], end_time: 
         overrides.append(f"discretisation.dx_m={dx!r}")
     if end_time is not None:
         overrides.append(f"time.end_time_s={end_time!r}")
+    path = locate_case(case)
     try:
-        loaded = load_case(locate_case(case), overrides)
-    except CaseError as exc:
-        hint = "" if case.exists() else f" (shipped cases, usable by name: {', '.join(shipped_case_names())})"
+        loaded = load_case(path, overrides)
+    except CaseError as exc:        # the shipped names help only when no case file was found
+        hint = "" if path.exists() else f" (shipped cases, usable by name: {', '.join(shipped_case_names())})"
         err.print(f"[red]error:[/red] {escape(str(exc) + hint)}", highlight=False, soft_wrap=True)
         raise typer.Exit(2)
     for w in loaded.warnings:

@@ -48,12 +48,7 @@ def run(case: Optional[Path] = typer.Argument(None, help="case file (YAML); with
     from ..runner import earlier_run, run_case   # numba kernels load only when a run needs them
 
     target = out_dir if out_dir is not None else Path("runs") / loaded.case.name
-    if resume is None and earlier_run(target):
-        if not overwrite:
-            err.print("[red]error:[/red] " + escape(
-                f"{target} holds an earlier run ({', '.join(earlier_run(target))}): give --overwrite to replace it, "
-                f"--resume {target} to continue it, or another --out"), highlight=False, soft_wrap=True)
-            raise typer.Exit(2)
+    if resume is None and overwrite and earlier_run(target):       # without --overwrite run_case refuses it
         err.print(escape(f"replacing the earlier run in {target} (--overwrite)"), highlight=False)
     end = loaded.case.time.end_time_s
     show = not quiet and sys.stderr.isatty()

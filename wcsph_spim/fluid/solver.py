@@ -1,4 +1,5 @@
-"""The WCSPH fluid: rate evaluation, stable time step and the predictor-corrector step.
+"""The WCSPH fluid: rate evaluation, the stable time step and the fluid's part of a stage (the
+integrators, integrators.py, take the steps).
 
 Python orchestrates here; every loop over particles is a numba kernel from `equations`.
 All arrays are allocated once, at construction.

@@ -259,7 +259,10 @@ def plot_error_vs_runtime(out_dir: Path, header: list[str], rows: list[list]) ->
     ax.set_xlabel("wall time [s]")
     ax.set_ylabel("relative L2 error [-]")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)
+    if ax.get_legend_handles_labels()[0]:       # no curve has an error to show: no legend (and no warning)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)
+    else:
+        ax.text(0.5, 0.5, "no error against a reference in these runs", transform=ax.transAxes, ha="center")
     fig.subplots_adjust(left=0.09, right=0.97, top=0.9, bottom=0.3)
     path = out_dir / "error_vs_runtime.png"
     fig.savefig(path)
