@@ -70,3 +70,23 @@ def test_theory_beside_a_finished_run_rewrites_its_theory_and_the_errors_its_sum
         assert f"{e['column']} vs" in result.output
     result = runner.invoke(app, ["theory", str(out), "--modes", "4"])
     assert result.exit_code == 2 and "run directories alone" in result.output
+
+
+def test_compare_and_the_summary_read_one_peak_largest_magnitude_sign_kept_on_a_falling_signal(tmp_path):
+    """A negative-going history (a falling body's velocity): `compare` and the summary's reference
+    errors (analysis/reference.py) both take the sample of largest magnitude, with its sign."""
+    from wcsph_spim.analysis.reference import Curve, compare, peak
+
+    t = np.linspace(0.0, 1.0, 101)
+    v = -6.15 + 2.0 * t - 3.0 * np.sin(np.pi * t)          # from -6.15 down to about -7.4, then back
+    value, when = peak(t, v)
+    assert value == pytest.approx(v.min()) and when == pytest.approx(t[np.argmin(v)])
+    errors = compare(t, v, Curve(t, v, "itself", "-"))
+    assert errors["peak_simulated"] == pytest.approx(v.min()) and errors["peak_relative_error"] == 0.0
+    for name in ("a", "b"):                               # two run folders holding the same history
+        (tmp_path / name).mkdir()
+        np.savetxt(tmp_path / name / "probes.csv", np.column_stack([t, v]), delimiter=",", header="time_s,body_velocity_y_m_per_s",
+                   comments="")
+        (tmp_path / name / "summary.json").write_text(json.dumps({"errors": []}))
+    _, rows = compare_runs(tmp_path / "a", tmp_path / "b")
+    assert rows[0].peak_a == pytest.approx(value) and rows[0].peak_time_a_s == pytest.approx(when)

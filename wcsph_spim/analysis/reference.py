@@ -2,7 +2,8 @@
 
 - Time histories: relative L2 error on the reference's own time points, over the reference's
   range (or a window), with the simulation interpolated onto them.
-- Peaks: relative error of the peak value and absolute error of its time.
+- Peaks (`peak`: the sample of largest magnitude, sign kept): relative error of the peak value and
+  absolute error of its time.
 """
 
 from __future__ import annotations
@@ -40,7 +41,8 @@ def load_curve(path: Path, label: str, time_column: int = 0, value_column: int =
 
 
 def relative_l2(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> float:
-    """sqrt(sum (sim - ref)^2 / sum ref^2) on the reference points inside the simulated range."""
+    """sqrt(sum (sim - ref)^2 / sum ref^2) on the reference points inside the simulated range (the
+    one relative L2 of the package: the summary's errors and `compare` both use it)."""
     inside = (ref.t_s >= sim_t[0]) & (ref.t_s <= sim_t[-1])
     if inside.sum() < 2:
         return float("nan")
@@ -53,7 +55,9 @@ def relative_l2(sim_t: np.ndarray, sim_v: np.ndarray, ref: Curve) -> float:
 
 
 def peak(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:
-    i = int(np.nanargmax(v))
+    """(value, time) of the sample of largest magnitude, its sign kept, NaN left out: the one peak of
+    the package (a falling body's velocity peaks at its largest speed, not at its smallest)."""
+    i = int(np.nanargmax(np.abs(v)))
     return float(v[i]), float(t[i])
 
 

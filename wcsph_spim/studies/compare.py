@@ -10,8 +10,8 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 
+from ..analysis.reference import Curve, peak, relative_l2
 from ..errors import CaseError
 from ..io.probes_csv import read_probe_csv
 
@@ -61,12 +61,9 @@ def compare_runs(run_a: Path, run_b: Path, columns: list[str] | None = None,
     out = []
     for c in columns or shared:
         a, b = ha[c], hb[c]
-        a_on_b, b_kept = np.interp(tb[keep], ta, a), b[keep]
-        scale = float(np.sqrt(np.mean(b_kept ** 2)))
-        l2 = float(np.sqrt(np.mean((a_on_b - b_kept) ** 2)) / scale) if scale > 0 else float("nan")
-        ia, ib = int(np.argmax(np.abs(a))), int(np.argmax(np.abs(b)))
-        out.append(ColumnComparison(c, l2, float(a[ia]), float(ta[ia]), float(b[ib]), float(tb[ib]),
-                                    _reference_errors(sa, c), _reference_errors(sb, c)))
+        l2 = relative_l2(ta, a, Curve(tb[keep], b[keep], str(run_b), str(run_b)))
+        (pa, ta_peak), (pb, tb_peak) = peak(ta, a), peak(tb, b)
+        out.append(ColumnComparison(c, l2, pa, ta_peak, pb, tb_peak, _reference_errors(sa, c), _reference_errors(sb, c)))
     return [sa, sb], out
 
 
