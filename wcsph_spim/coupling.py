@@ -25,7 +25,7 @@ from numba import njit
 
 from .fluid.neighbours import BASE, CX_LO, CY_LO, NWX, NWY, lattice_cell
 from .solid.body import SolidBody, face_forces
-from .solid.mesh import TriMesh
+from .solid.mesh import TriMesh, containing_triangle
 from .state import ParticleState
 from .core import Checkpointed
 from .fluid import readings
@@ -40,22 +40,10 @@ def node_dummy_volumes(mesh: TriMesh, spacing: float) -> np.ndarray:
     volume = np.full(len(mesh.nodes), spacing * spacing)
     t = mesh.triangles
     part = mesh.parts()
-    n_parts = int(part.max()) + 1
-    tol = 1e-6
-    for earlier in range(n_parts - 1):
+    for earlier in range(int(part.max())):
         later = np.flatnonzero(part > earlier)
-        q = mesh.nodes[later]
-        for tri in mesh.nodes[t[part[t[:, 0]] == earlier]]:
-            lo, hi = tri.min(axis=0) - tol * spacing, tri.max(axis=0) + tol * spacing
-            near = np.flatnonzero(np.all((q >= lo) & (q <= hi), axis=1))
-            if near.size == 0:
-                continue
-            e1, e2, d = tri[1] - tri[0], tri[2] - tri[0], q[near] - tri[0]
-            det = e1[0] * e2[1] - e1[1] * e2[0]
-            l1 = (d[:, 0] * e2[1] - d[:, 1] * e2[0]) / det
-            l2 = (e1[0] * d[:, 1] - e1[1] * d[:, 0]) / det
-            inside = (l1 >= -tol) & (l2 >= -tol) & (l1 + l2 <= 1.0 + tol)
-            volume[later[near[inside]]] = 0.0
+        which, _ = containing_triangle(mesh.nodes[later], mesh.nodes[t[part[t[:, 0]] == earlier]], tol=1e-6)
+        volume[later[which >= 0]] = 0.0
     return volume
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..case.solid_schema import PointLoad, PressureLoad, Solid
 from .espim import Material
-from .mesh import TriMesh, plate, read_mesh, wedge_plates
+from .mesh import TriMesh, containing_triangle, plate, read_mesh, wedge_plates
 from .carrier import Carrier
 from .solver import ElasticSolid
 from ..errors import MeshError
@@ -134,14 +134,7 @@ class SolidBody:
         """(three nodes, barycentric weights) of the reference triangle holding the point, given in
         the mesh's own coordinates (before any start-gap shift)."""
         x, y = x + self.shift[0], y + self.shift[1]
-        p = self.mesh.nodes[self.mesh.triangles]
-        v0, v1, v2 = p[:, 0], p[:, 1], p[:, 2]
-        det = (v1[:, 0] - v0[:, 0]) * (v2[:, 1] - v0[:, 1]) - (v2[:, 0] - v0[:, 0]) * (v1[:, 1] - v0[:, 1])
-        l1 = ((x - v0[:, 0]) * (v2[:, 1] - v0[:, 1]) - (v2[:, 0] - v0[:, 0]) * (y - v0[:, 1])) / det
-        l2 = ((v1[:, 0] - v0[:, 0]) * (y - v0[:, 1]) - (x - v0[:, 0]) * (v1[:, 1] - v0[:, 1])) / det
-        l0 = 1.0 - l1 - l2
-        inside = np.flatnonzero((l0 >= -1e-9) & (l1 >= -1e-9) & (l2 >= -1e-9))
-        if inside.size == 0:
+        which, weights = containing_triangle(np.array([[x, y]]), self.mesh.nodes[self.mesh.triangles])
+        if which[0] < 0:
             raise MeshError(f"point ({x}, {y}) m is not inside solid '{self.name}'")
-        e = inside[0]
-        return self.mesh.triangles[e], np.array([l0[e], l1[e], l2[e]])
+        return self.mesh.triangles[which[0]], weights[0]

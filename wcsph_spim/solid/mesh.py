@@ -56,6 +56,31 @@ class TriMesh:
         return float((2.0 * self.areas / longest).min())
 
 
+def containing_triangle(points: np.ndarray, corners: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
+    """For each point (n, 2), the first of the triangles `corners` (m, 3, 2) that holds it, edges
+    included to a barycentric tolerance `tol` (-1: none), and its barycentric weights (n, 3). The one
+    point-in-triangle of the package's numpy code (coupling.count_inside_triangles is its numba twin
+    for the fluid's guard); each triangle visits only the points in its bounding box."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    which = np.full(len(points), -1, np.int64)
+    weights = np.zeros((len(points), 3))
+    for e, tri in enumerate(np.asarray(corners, dtype=np.float64)):
+        pad = tol * np.ptp(tri, axis=0).max()
+        lo, hi = tri.min(axis=0) - pad, tri.max(axis=0) + pad
+        near = np.flatnonzero((which < 0) & np.all((points >= lo) & (points <= hi), axis=1))
+        if near.size == 0:
+            continue
+        e1, e2, d = tri[1] - tri[0], tri[2] - tri[0], points[near] - tri[0]
+        det = e1[0] * e2[1] - e1[1] * e2[0]
+        l1 = (d[:, 0] * e2[1] - d[:, 1] * e2[0]) / det
+        l2 = (e1[0] * d[:, 1] - e1[1] * d[:, 0]) / det
+        l0 = 1.0 - l1 - l2
+        hit = (l0 >= -tol) & (l1 >= -tol) & (l2 >= -tol)
+        which[near[hit]] = e
+        weights[near[hit]] = np.column_stack([l0, l1, l2])[hit]
+    return which, weights
+
+
 def triangle_areas(nodes: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     p = nodes[triangles]
     return 0.5 * ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
