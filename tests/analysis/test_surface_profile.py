@@ -7,7 +7,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from wcsph_spim.analysis.surface_profile import envelope, profile_peak, running_mean, self_similar_profile
+from wcsph_spim.analysis.surface_profile import (envelope, profile_peak, root_following_profile, running_mean,
+                                                 self_similar_profile, smoothed)
 from wcsph_spim.bodies.geometry import OutlineWindowSet, outline_tiles, outline_window
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.observers import BodyLoadProbes
@@ -105,6 +106,28 @@ def test_self_similar_profile_and_its_peak_recover_a_known_profile():
     peak, at = profile_peak(centres, cp)
     assert peak == pytest.approx(6.927 + 0.5, rel=2e-3)
     assert at == pytest.approx(0.4243, abs=2e-3)
+
+
+def test_root_following_profile_keeps_a_peak_whose_place_jitters_where_the_plain_mean_flattens_it():
+    """The 10 deg wedge's difficulty: a narrow peak (Cp 77.85 at 0.5556, half-width 0.02 in z / V t)
+    whose place jitters by +-0.05 from sample to sample, read by 1 mm windows with noise of 5 % of the
+    peak. The plain mean loses a third of it; placed on each sample's root it comes back within 5 %
+    and at its mean height within 0.01."""
+    rng = np.random.default_rng(7)
+    V, rho = 30.0, 1000.0
+    t = np.linspace(1.2e-3, 2.1e-3, 181)
+    depth = V * t
+    heights = (np.arange(700) + 0.5) * 1e-3 * np.tan(np.radians(10.0))      # 1 mm windows to x = 0.7 m
+    z = heights[None, :] / depth[:, None] - 1.0
+    where = 0.5556 + rng.uniform(-0.05, 0.05, t.size)
+    cp = 77.85 * np.exp(-0.5 * ((z - where[:, None]) / 0.02) ** 2) + 5.0 + rng.normal(0.0, 0.05 * 77.85, z.shape)
+    pressure = 0.5 * rho * V ** 2 * cp
+    plain = profile_peak(*self_similar_profile(pressure, heights, depth, np.full(t.size, V), rho, 0.005)[:2])
+    centres, mean, _, root = root_following_profile(pressure, heights, depth, np.full(t.size, V), rho, 0.005)
+    peak, at = profile_peak(centres, smoothed(mean, 3))
+    assert plain[0] < 0.75 * (77.85 + 5.0)
+    assert peak == pytest.approx(77.85 + 5.0, rel=0.05)
+    assert at == pytest.approx(np.mean(where), abs=0.01) and root == pytest.approx(np.mean(where), abs=0.01)
 
 
 def test_a_stretch_off_the_body_outline_is_refused_naming_the_field():

@@ -88,10 +88,14 @@ def filter_time_s(case, probe) -> float:
 
 
 def self_similar_profile(pressure: np.ndarray, height_m: np.ndarray, depth_m: np.ndarray, speed_m_per_s: np.ndarray,
-                         rho_kg_per_m3: float, bin_width: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                         rho_kg_per_m3: float, bin_width: float,
+                         shift: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(bin centres of z / (V t), mean Cp, samples per bin) from pressure[sample, window], each
-    window's centre height above the keel and each sample's keel depth and entry speed."""
+    window's centre height above the keel and each sample's keel depth and entry speed; `shift`
+    moves each sample's z / (V t) before binning (root_following_profile)."""
     z = height_m[None, :] / depth_m[:, None] - 1.0
+    if shift is not None:
+        z = z + shift[:, None]
     cp = 2.0 * pressure / (rho_kg_per_m3 * speed_m_per_s[:, None] ** 2)
     keep = np.isfinite(cp) & np.isfinite(z) & (z <= Z_MAX)
     z, cp = z[keep], cp[keep]
@@ -101,6 +105,29 @@ def self_similar_profile(pressure: np.ndarray, height_m: np.ndarray, depth_m: np
     sums = np.bincount(which, weights=cp)
     mean = np.divide(sums, counts, out=np.full(counts.size, np.nan), where=counts > 0)
     return lo + (np.arange(counts.size) + 0.5) * bin_width, mean, counts
+
+
+def root_following_profile(pressure: np.ndarray, height_m: np.ndarray, depth_m: np.ndarray,
+                           speed_m_per_s: np.ndarray, rho_kg_per_m3: float, bin_width: float,
+                           smooth_windows: int = 3) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """The self-similar profile with each sample placed on its own jet root before the mean: (bin
+    centres of z / (V t), mean Cp, samples per bin, the mean root height z* / (V t)). A sample's root
+    is where its Cp, after a running mean over `smooth_windows` neighbouring windows (a single
+    window's spike is not a root), is largest; its profile is shifted by the distance from there to
+    the mean root before the points are binned. Where the root's place jitters by more than the
+    peak's width from one sample to the next, the plain mean flattens the peak; this one keeps it (a
+    little above it: each sample's own largest value is aligned, noise included)."""
+    z = height_m[None, :] / depth_m[:, None] - 1.0
+    cp = 2.0 * pressure / (rho_kg_per_m3 * speed_m_per_s[:, None] ** 2)
+    k = max(1, int(smooth_windows))
+    filled = np.where(np.isfinite(cp), cp, -np.inf)
+    local = np.apply_along_axis(lambda row: np.convolve(row, np.ones(k) / k, "same"), 1, np.where(np.isfinite(cp), cp, 0.0))
+    local = np.where(np.isfinite(filled), local, -np.inf)
+    root_z = z[np.arange(z.shape[0]), np.argmax(local, axis=1)]
+    mean_root = float(np.mean(root_z))
+    centres, mean, counts = self_similar_profile(pressure, height_m, depth_m, speed_m_per_s, rho_kg_per_m3, bin_width,
+                                                 shift=mean_root - root_z)
+    return centres, mean, counts, mean_root
 
 
 def smoothed(cp: np.ndarray, bins: int) -> np.ndarray:
@@ -194,6 +221,18 @@ def surface_results(loaded, out_dir: Path) -> tuple[dict, list[dict]]:
                 cp_peak, z_peak = profile_peak(centres, fitted)
                 spread = float(np.ptp(speed) / np.mean(speed))
                 similarity.update(peak_cp=cp_peak, peak_z_over_Vt=z_peak, entry_speed_spread=spread)
+                r_centres, r_cp, r_counts, root = root_following_profile(
+                    p[inside], y - keel_y, history["keel_depth_m"][inside], speed, case.fluid.density_kg_per_m3,
+                    ss.bin_width)
+                r_fitted = smoothed(r_cp, ss.smoothing_bins)
+                _write_csv(out_dir / f"surface_{probe.name}_similarity_root.csv",
+                           ["z_over_Vt", "Cp", "Cp_fitted", "samples"], [r_centres, r_cp, r_fitted, r_counts],
+                           f"surface_profile '{probe.name}': the self-similar profile with each sample placed on its "
+                           f"own jet root (its largest Cp over 3 windows) before the mean; the mean root at z / (V t) "
+                           f"= {root:.4f}")
+                r_peak, r_z = profile_peak(r_centres, r_fitted)
+                similarity["root_following"] = {"peak_cp": r_peak, "peak_z_over_Vt": r_z, "mean_root_z_over_Vt": root,
+                                                "file": f"surface_{probe.name}_similarity_root.csv"}
                 if ss.reference_file is not None:
                     ref_cp, ref_z = similarity_row(loaded.directory / ss.reference_file, _wedge_deadrise(case, probe))
                     entry = {"column": f"surface {probe.name}: self-similar Cp peak", "reference": ss.reference_label,
@@ -206,6 +245,9 @@ def surface_results(loaded, out_dir: Path) -> tuple[dict, list[dict]]:
                         entry["note"] = (f"the entry speed varied by {spread:.1%} over the window: the profile is "
                                          f"self-similar only at constant speed")
                     errors.append(entry)
+                    errors.append({**entry, "column": f"surface {probe.name}: root-following self-similar Cp peak",
+                                   "peak_simulated": r_peak, "peak_relative_error": (r_peak - ref_cp) / ref_cp,
+                                   "height_simulated": r_z, "height_relative_error": (r_z - ref_z) / ref_z})
                     similarity["reference"] = {"label": ss.reference_label, "peak_cp": ref_cp, "peak_z_over_Vt": ref_z}
             out["self_similar"] = similarity
         results[probe.name] = out

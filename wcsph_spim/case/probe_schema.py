@@ -227,7 +227,8 @@ class SurfaceProfileProbe(ProbeBase):
     end_m: tuple[float, float] = Field(description="stretch end (x, y) in body / undeformed solid coordinates [m]")
     windows: int = Field(description="load windows tiling the stretch [-]", ge=1, le=4000)
     self_similar: Optional[SelfSimilarProfile] = Field(
-        None, description="with body: the mean self-similar profile Cp(z / V t) over a time window")
+        None, description="with body: the mean self-similar profile Cp(z / V t) over a time window, and the same "
+        "with each sample placed on its own jet root before the mean (surface_<name>_similarity_root.csv)")
     filter_time_s: Optional[float] = Field(
         None, description="the filtered envelope's running mean over each window's history [s], written beside the "
         "raw envelope; null: 4 dx / c0 with the finest dx, which removes a one-particle water-hammer spike (about "
