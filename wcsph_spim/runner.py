@@ -21,8 +21,8 @@ from typing import Callable
 import numpy as np
 
 from . import __version__
-from .analysis.run_errors import reference_errors, theory_beside_run
-from .analysis.surface_profile import check_similarity_reference, surface_results
+from .analysis.run_errors import run_results
+from .analysis.surface_profile import check_similarity_reference
 from .case.loader import LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver
 from .integrators import INTEGRATORS
@@ -316,9 +316,7 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
              payload: dict | None) -> dict:
     case, stats = loaded.case, loop.stats
     probes_csv = out_dir / "probes.csv" if csv_rows > 1 else None
-    theory, theory_errors = theory_beside_run(loaded, out_dir, case.time.end_time_s - scene.first_contact_s,
-                                              probes_csv)
-    surfaces, surface_errors = surface_results(loaded, out_dir)
+    results = run_results(loaded, out_dir, case.time.end_time_s - scene.first_contact_s, probes_csv)
     return {
         "case": case.name,
         "case_file": str(loaded.path),
@@ -344,9 +342,9 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
            if scene.solids or scene.elastic else {}),
         **({"free_bodies": free_body_summaries(scene.bodies)} if free_body_summaries(scene.bodies) else {}),
         "warnings": list(loaded.warnings),
-        "errors": (reference_errors(loaded, probes_csv) if probes_csv else []) + theory_errors + surface_errors,
-        "theory": theory,
-        **({"surfaces": surfaces} if surfaces else {}),
+        "errors": results["errors"],
+        "theory": results["theory"],
+        **({"surfaces": results["surfaces"]} if results["surfaces"] else {}),
     }
 
 

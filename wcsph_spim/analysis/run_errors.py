@@ -1,6 +1,8 @@
-"""A finished run's errors: against the case's reference curves, and against the case's theory
-(written beside the run as theory.csv / theory.json). Used by the runner at the end of every run
-and by `wcsph-spim theory RUN_DIR` for a run made before."""
+"""What is computed from a finished run (`run_results`, the one results step the runner calls after
+the loop): its errors against the case's reference curves, the case's theory written beside it
+(theory.csv / theory.json) with the errors against it, and the surface profiles' envelopes and
+self-similar profiles (surface_profile.py). `wcsph-spim theory RUN_DIR` redoes the theory for a run
+made before."""
 
 from __future__ import annotations
 
@@ -53,3 +55,14 @@ def theory_beside_run(loaded: LoadedCase, out_dir: Path, end_time_s: float, prob
             errors.append({"column": column, "source": "theory", **compare(history["time_s"], history[column], curve)})
     return {"available": True, "model": result.model, "label": label, "file": "theory.csv",
             "stop_time_s": result.info.get("stop_time_s"), "stop_reason": result.info.get("stop_reason")}, errors
+
+
+def run_results(loaded: LoadedCase, out_dir: Path, end_time_s: float, probes_csv: Path | None) -> dict:
+    """The results of a finished run in out_dir, from its files: {"theory": what the theory is,
+    "errors": against references, theory and similarity solutions, "surfaces": the profiles}."""
+    from .surface_profile import surface_results
+
+    theory, theory_errors = theory_beside_run(loaded, out_dir, end_time_s, probes_csv)
+    surfaces, surface_errors = surface_results(loaded, out_dir)
+    errors = (reference_errors(loaded, probes_csv) if probes_csv else []) + theory_errors + surface_errors
+    return {"theory": theory, "errors": errors, "surfaces": surfaces}
