@@ -18,7 +18,8 @@ __all__ = ["load_case", "run", "open_run", "Run"]
 def __getattr__(name):
     """The Python API (api.py), imported on first use: `import wcsph_spim` loads no numerics."""
     if name in __all__:
-        from . import api
+        import importlib
 
-        return getattr(api, name)
+        # by name: the package's own modules import __version__ from here, and the API sits above them all
+        return getattr(importlib.import_module(f"{__name__}.api"), name)
     raise AttributeError(f"module 'wcsph_spim' has no attribute {name!r}")

@@ -69,11 +69,12 @@ def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.
     order = np.argsort(depth, kind="stable")
     pts, depth = pts[order], depth[order]
     starts = np.concatenate([[0], np.flatnonzero(np.diff(depth) > 1e-6 * dx) + 1, [len(pts)]])
-    kept = np.zeros((0, 2))
+    kept, kept_depth = np.zeros((0, 2)), np.zeros(0)
     for a, b in zip(starts[:-1], starts[1:]):
         level = pts[a:b]
-        if len(kept):
-            near, _ = cKDTree(kept).query(level, distance_upper_bound=0.7 * dx)
+        close = kept_depth > depth[a] - 0.7 * dx - 1e-9 * dx      # only rows within 0.7 dx can clash
+        if close.any():
+            near, _ = cKDTree(kept[close]).query(level, distance_upper_bound=0.7 * dx)
             level = level[~np.isfinite(near)]
         if len(level) > 1:
             pairs = cKDTree(level).query_pairs(0.7 * dx, output_type="ndarray")
@@ -81,6 +82,7 @@ def body_fitted_shell(vertices: np.ndarray, dx: float, layers: int) -> tuple[np.
             n_clusters, label = connected_components(graph, directed=False)
             level = np.column_stack([np.bincount(label, level[:, d]) / np.bincount(label) for d in (0, 1)])
         kept = np.concatenate([kept, level])
+        kept_depth = np.concatenate([kept_depth, np.full(len(level), depth[a])])
     pts = kept
     return pts[:, 0], pts[:, 1]
 
