@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from wcsph_spim.bodies.motion import FreeFallHeave
+from wcsph_spim.bodies.free_rigid import FreeRigid
 from wcsph_spim.bodies.rigid import RigidBody
 from wcsph_spim.core import FluidParameters
 from wcsph_spim.fluid.solver import FluidSolver
@@ -29,7 +29,8 @@ def oscillators(dt: float, integrator: str, end_s: float = 0.8):
     params = FluidParameters(rho0=1000.0, c0=10.0, h=0.01, dx=0.01, gx=0.0, gy=-G, alpha=0.0, delta=0.0,
                              hydrostatic_correction=False, surface_threshold=0.0)
     solver = FluidSolver(params, state, 2, (-1.0, 1.0, -1.0, 4.0), np.zeros((0, 4)))
-    motion = FreeFallHeave(x0=0.0, y0=Y_EQ + 0.05, vy0=0.0, mass=MASS_BODY, g=G)
+    motion = FreeRigid(x0=0.0, y0=Y_EQ + 0.05, theta0=0.0, com_local=(0.0, 0.0), mass=MASS_BODY, inertia=1.0, g=G,
+                       fixed=(True, False, True))                 # heave only
     body = RigidBody(name="b", group=1, start=1, stop=2, local_x=np.zeros(1), local_y=np.zeros(1),
                      vertices=np.array([[-0.1, 0.0], [0.1, 0.0], [0.0, 0.1]]), motion=motion)
 

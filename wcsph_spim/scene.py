@@ -14,7 +14,7 @@ from scipy.spatial import cKDTree
 
 from .bodies.geometry import body_fitted_shell, distance_to_boundary, point_in_polygon
 from .bodies.free_rigid import FreeRigid
-from .bodies.motion import ConstantVelocity, FreeFallHeave, VelocityHistory
+from .bodies.motion import ConstantVelocity, VelocityHistory
 from .bodies.rigid import RigidBody
 from .case.body_schema import Body, polygon_mass_properties
 from .case.geometry_checks import filled_block
@@ -96,8 +96,11 @@ def inside_mesh(px: np.ndarray, py: np.ndarray, mesh) -> np.ndarray:
 
 def build_motion(body: Body, x0: float, y0: float, case: Case, case_dir: Path | None):
     m, theta0, g = body.motion, body.heel_rad(), case.fluid.gravity_m_per_s2
-    if m.kind == "free_fall":
-        return FreeFallHeave(x0=x0, y0=y0, vy0=m.initial_velocity_y_m_per_s, mass=m.mass_kg_per_m, g=g, theta0=theta0)
+    if m.kind == "free_fall":      # heave only: the free body with x and rotation held
+        area, com, polar = polygon_mass_properties(body.body_vertices())
+        return FreeRigid(x0=x0, y0=y0, theta0=theta0, com_local=com, mass=m.mass_kg_per_m,
+                         inertia=m.mass_kg_per_m * polar / area, g=g, velocity0=(0.0, m.initial_velocity_y_m_per_s),
+                         fixed=(True, False, True))
     if m.kind == "free":
         mass, com, inertia = m.mass_properties(body.body_vertices())
         return FreeRigid(x0=x0, y0=y0, theta0=theta0, com_local=com, mass=mass, inertia=inertia, g=g,

@@ -4,9 +4,9 @@
 
 F the fluid's force on the body, M_G its moment about the centre of mass G, I the moment of inertia
 about G (per metre of depth). A fixed degree of freedom keeps its initial velocity (its acceleration
-is zero: the constraint takes the rest). Integrated with the fluid's predictor-corrector like
-`FreeFallHeave` (motion.py): phi^{n+1} = phi^n + dt (rates at the stage), for G's position and
-velocity and for the angle and angular velocity.
+is zero: the constraint takes the rest); a heave-only free fall is this body with x and rotation
+held. Integrated with the fluid's stages: phi^{n+1} = phi^n + dt (rates at the stage), for G's
+position and velocity and for the angle and angular velocity.
 
 The body's origin, which places its dummy particles, follows from G: o = X_G - R(theta) c, with c
 the centre of mass in body coordinates; its velocity V + omega x (o - X_G) and acceleration
@@ -43,7 +43,6 @@ class FreeRigid(KinematicsState):
 
     CHECKPOINT_FIELDS = ("now", "com", "_n", "fluid_impulse", "gravity_impulse", "fluid_angular_impulse",
                          "fluid_work", "gravity_work")
-    rotates = True
 
     x0: float                    # body origin at t = 0 [m]
     y0: float
@@ -65,6 +64,7 @@ class FreeRigid(KinematicsState):
         self._n = self.com
         self.now = origin_kinematics(self.com, cx, cy)
         self.rotates_freely = not self.fixed[2]
+        self.rotates = self.rotates_freely or self.theta0 != 0.0 or self.omega0 != 0.0   # else dummies translate
         self.fluid_impulse = np.zeros(2)          # int F dt [N s/m]
         self.gravity_impulse = np.zeros(2)        # int -M g e_y dt on the free translations [N s/m]
         self.fluid_angular_impulse = 0.0          # int M_G dt [N m s/m]

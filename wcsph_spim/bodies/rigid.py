@@ -27,7 +27,7 @@ class RigidBody:
     local_x: np.ndarray     # dummy offsets from the body origin, body coordinates [m]
     local_y: np.ndarray
     vertices: np.ndarray    # (k, 2) outline in body coordinates [m]
-    motion: object          # ConstantVelocity | VelocityHistory | FreeFallHeave | FreeRigid
+    motion: object          # ConstantVelocity | VelocityHistory | FreeRigid
     com_local: tuple[float, float] = (0.0, 0.0)   # centre of mass, body coordinates [m]: moments about it
 
     def place(self, state: ParticleState) -> None:

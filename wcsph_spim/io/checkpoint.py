@@ -24,8 +24,9 @@ from ..errors import CheckpointError
 
 FILE = "checkpoint.h5"
 FORMAT = "wcsph-spim checkpoint"
-VERSION = 4          # 2: particles carry their smoothing length h and start number (ident); 3: split and merge;
-                     # 4: bodies turn (kinematics 9-vectors, free bodies, the bodies' loads)
+VERSION = 5          # 2: particles carry their smoothing length h and start number (ident); 3: split and merge;
+                     # 4: bodies turn (kinematics 9-vectors, free bodies, the bodies' loads);
+                     # 5: a heave-only free fall is a free body with x and rotation held (its fields)
 
 # What is stored is what each object's `checkpoint_state()` gives (core.Checkpointed), under the
 # names of `TimeLoop.checkpointed_parts()`; everything else is rebuilt from the case or recomputed by
