@@ -184,3 +184,18 @@ def test_a_box_turned_at_a_prescribed_rate_keeps_the_water_out_and_feels_a_resis
     assert h["box_angular_velocity_rad_per_s"].min() == h["box_angular_velocity_rad_per_s"].max() == 2.0
     late = h["time_s"] >= 0.05
     assert h["box_moment_N_m_per_m"][late].mean() < 0.0
+
+
+def test_the_30_deg_wedge_at_constant_speed_keeps_the_force_its_spacing_study_settled(tmp_path):
+    """The force on the 30 deg wedge at 5 m/s (gravity off, uniform dx 0.005, 12.5 ms) held where the
+    spacing study put it, so that a change of the shell cannot move it unseen (VALIDATION.md, "Rigid
+    wedges"): mean F / t over 8-12.5 ms 1.8835e6 N/(m s) at dx 0.005 (the shell before its corner rule
+    was made symmetric: 1.8823e6), 1.8612e6 at 0.0025, 1.8482e6 with the case's 1.25 mm box;
+    generalized Wagner 2.0903e6."""
+    loaded = load_case(CASES / "wedge_similarity.yaml", ["discretisation.refinement=[]", "output.field_interval_s=null",
+                                                         "probes=[{kind: body_motion, name: body, body: wedge}]"])
+    assert run_case(loaded, tmp_path).completed
+    h = read_probe_csv(tmp_path / "probes.csv")
+    t = h["time_s"]
+    late = (t >= 0.008) & (t <= 0.0125)
+    assert np.mean(h["body_force_y_N_per_m"][late] / t[late]) == pytest.approx(1.8835e6, rel=0.01)
