@@ -28,9 +28,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from .bodies.rigid import RigidBody
 from .core import Checkpointed
+from .coupling import ElasticBody
 from .fluid import readings
 from .fluid.shifting import shift_fluid
+from .fluid.solver import FluidSolver
+from .solid.body import SolidBody
 
 
 @dataclass
@@ -39,10 +43,10 @@ class Systems(Checkpointed):
 
     CHECKPOINT_FIELDS = ('rates_current', 'group_impulse', 'body_load', 'loads_current')
 
-    fluid: object | None                               # FluidSolver
-    bodies: list = field(default_factory=list)         # RigidBody
-    elastic: list = field(default_factory=list)        # ElasticBody (coupling.py)
-    solids: list = field(default_factory=list)         # SolidBody without fluid
+    fluid: FluidSolver | None
+    bodies: list[RigidBody] = field(default_factory=list)
+    elastic: list[ElasticBody] = field(default_factory=list)
+    solids: list[SolidBody] = field(default_factory=list)       # without fluid
     track_impulse: bool = False                        # accumulate group_impulse (an impulse probe asks)
 
     def __post_init__(self) -> None:

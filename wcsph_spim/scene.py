@@ -41,7 +41,7 @@ class Scene:
     bodies: list[RigidBody]
     first_contact_s: float             # simulated time at which the first body touches the water
     solids: list[SolidBody]            # solids alone (no fluid): advanced with their own loads
-    elastic: list = None               # ElasticBody: solids coupled with the fluid
+    elastic: list[ElasticBody]         # solids coupled with the fluid
     resolution_map: ResolutionMap | None = None   # the water's spacing, boxes where they are (uniform unless refined)
 
     @property
@@ -251,7 +251,7 @@ def walls_and_domain(case: Case, h: float):
     return solid_boxes, domain
 
 
-def check_box_travel(case: Case, resolution: Resolution, bodies: list[RigidBody], elastic: list) -> None:
+def check_box_travel(case: Case, resolution: Resolution, bodies: list[RigidBody], elastic: list[ElasticBody]) -> None:
     """A box that follows a body or solid must stay inside the tank over the whole run, as far from
     its walls as a box must start (two coarse kernel supports): its travel is the body's prescribed
     motion, a free fall's fall in air, or a solid's carrier's, up to time.end_time_s."""

@@ -17,8 +17,11 @@ from typing import Callable, Protocol
 
 import numpy as np
 
+from .bodies.rigid import RigidBody
+from .coupling import ElasticBody
 from .fluid.solver import FluidSolver
-from .integrators import PredictEvaluateCorrect, Systems
+from .integrators import PredictEvaluateCorrect, PredictorCorrector, Systems
+from .solid.body import SolidBody
 from . import guards
 from .errors import Interrupted, SimulationError
 from .core import Checkpointed
@@ -26,6 +29,14 @@ from .core import Checkpointed
 
 class Observer(Protocol):
     def sample(self, t_s: float, loop: "TimeLoop") -> None: ...
+
+
+class ParticleChanger(Protocol):
+    """A pass that changes the water's particles every `interval_steps` steps (adaptivity.SplitMerge)."""
+
+    interval_steps: int
+
+    def adapt(self, solver: FluidSolver) -> tuple[dict, np.ndarray] | None: ...
 
 
 @dataclass
@@ -61,9 +72,9 @@ class TimeLoop(Checkpointed):
     fixed_dt_s: float | None
     sample_interval_s: float
     observers: list[Observer] = field(default_factory=list)
-    bodies: list = field(default_factory=list)          # RigidBody; moved at every fluid stage
-    solids: list = field(default_factory=list)          # SolidBody alone; advanced once a step
-    elastic: list = field(default_factory=list)         # ElasticBody, coupled with the fluid
+    bodies: list[RigidBody] = field(default_factory=list)       # moved at every fluid stage
+    solids: list[SolidBody] = field(default_factory=list)       # solids alone; advanced once a step
+    elastic: list[ElasticBody] = field(default_factory=list)    # solids coupled with the fluid
     reorder_interval_steps: int = 25
     density_deviation_limit: float = 0.2
     dt_floor_s: float = 1e-12
@@ -72,8 +83,8 @@ class TimeLoop(Checkpointed):
     track_impulse: bool = False     # accumulate group_impulse (only when a probe asks for it)
     checkpoint_interval_steps: int | None = None
     checkpoint: Callable[["TimeLoop"], None] | None = None   # writes the state (io/checkpoint.py)
-    integrator: object = field(default_factory=PredictEvaluateCorrect)   # integrators.py
-    adaptivity: object | None = None   # adaptivity.SplitMerge: split and merge every interval_steps; None: off
+    integrator: PredictorCorrector = field(default_factory=PredictEvaluateCorrect)   # integrators.py
+    adaptivity: ParticleChanger | None = None   # split and merge every interval_steps; None: off
 
     def __post_init__(self) -> None:
         self.systems = Systems(fluid=self.solver, bodies=self.bodies, elastic=self.elastic, solids=self.solids,

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..state import ParticleState
 from .geometry import count_inside_polygon
+from .motion import KinematicsState
 
 
 @dataclass
@@ -27,7 +28,7 @@ class RigidBody:
     local_x: np.ndarray     # dummy offsets from the body origin, body coordinates [m]
     local_y: np.ndarray
     vertices: np.ndarray    # (k, 2) outline in body coordinates [m]
-    motion: object          # ConstantVelocity | VelocityHistory | FreeRigid
+    motion: KinematicsState  # ConstantVelocity | VelocityHistory | FreeRigid (free_rigid.py)
     com_local: tuple[float, float] = (0.0, 0.0)   # centre of mass, body coordinates [m]: moments about it
 
     def place(self, state: ParticleState) -> None:
