@@ -120,9 +120,9 @@ def root_following_profile(pressure: np.ndarray, height_m: np.ndarray, depth_m: 
     z = height_m[None, :] / depth_m[:, None] - 1.0
     cp = 2.0 * pressure / (rho_kg_per_m3 * speed_m_per_s[:, None] ** 2)
     k = max(1, int(smooth_windows))
-    filled = np.where(np.isfinite(cp), cp, -np.inf)
-    local = np.apply_along_axis(lambda row: np.convolve(row, np.ones(k) / k, "same"), 1, np.where(np.isfinite(cp), cp, 0.0))
-    local = np.where(np.isfinite(filled), local, -np.inf)
+    finite = np.isfinite(cp)
+    local = np.apply_along_axis(lambda row: np.convolve(row, np.ones(k) / k, "same"), 1, np.where(finite, cp, 0.0))
+    local[~finite] = -np.inf                    # a dry window is never a root
     root_z = z[np.arange(z.shape[0]), np.argmax(local, axis=1)]
     mean_root = float(np.mean(root_z))
     centres, mean, counts = self_similar_profile(pressure, height_m, depth_m, speed_m_per_s, rho_kg_per_m3, bin_width,

@@ -93,13 +93,9 @@ def _field_info(model: type[BaseModel], loc: tuple) -> Any:
 
 
 def _inner_model(annotation: Any) -> Any:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _inner_model(arg)
-        if found is not None:
-            return found
-    return None
+    """The first model an annotation can hold, or None."""
+    models = _models_in(annotation)
+    return models[0] if models else None
 
 
 def _allowed(info: Any) -> str:
