@@ -136,6 +136,10 @@ class PredictorCorrector:
         if systems.fluid is not None and not systems.rates_current:
             systems.evaluate()
 
+    def stable_dt(self, fluid: FluidSolver, cfl: float, body_speed: float) -> float:
+        """The fluid's CFL and force step (FluidSolver.stable_dt), every particle at the finest h."""
+        return fluid.stable_dt(cfl, body_speed)
+
     def step(self, systems: Systems, t_n: float, dt: float) -> int:
         """One step; returns the most solid substeps taken in it."""
         if systems.fluid is not None:

@@ -26,6 +26,7 @@ from .analysis.surface_profile import check_similarity_reference
 from .case.loader import LoadedCase, resolved_yaml
 from .fluid.solver import FluidSolver
 from .integrators import INTEGRATORS
+from .level_stepping import LevelSteps
 from .io.atomic import write_text_atomic
 from .io.checkpoint import FILE as CHECKPOINT_FILE
 from .io.checkpoint import read_checkpoint, restore_loop, write_checkpoint
@@ -231,6 +232,13 @@ def _split_merge(case, scene) -> SplitMerge | None:
     return SplitMerge.for_scene(scene.resolution_map, sm.interval_steps, scene.initial)
 
 
+def _integrator(case, solver):
+    """The case's integrator; with time steps by level, its PEC step at each level's own step."""
+    if case.discretisation.time_steps_by_level and solver is not None:
+        return LevelSteps(solver.grid.n_levels)
+    return INTEGRATORS[case.time.integrator]()
+
+
 def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Path, progress) -> TimeLoop:
     case = loaded.case
     loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
@@ -239,7 +247,7 @@ def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Pat
                     reorder_interval_steps=case.time.reorder_interval_steps, progress=progress,
                     track_impulse=any(p.kind == "impulse" for p in case.probes),
                     checkpoint_interval_steps=case.output.checkpoint_interval_steps,
-                    integrator=INTEGRATORS[case.time.integrator](), adaptivity=_split_merge(case, scene))
+                    integrator=_integrator(case, solver), adaptivity=_split_merge(case, scene))
     meta = {"case": _comparable(case), "case_file": str(loaded.path), "overrides": list(loaded.overrides)}
     loop.checkpoint = lambda lp: write_checkpoint(out_dir, lp, {**meta, "t_s": lp.t_s, "step": lp.step})
     return loop
@@ -332,11 +340,13 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
         "wall_time_s": stats.wall_time_s,
         "simulated_time_s": stats.t_s,
         "steps": stats.steps,
-        "integrator": case.time.integrator,
+        "integrator": loop.integrator.name,
         "rhs_evaluations": solver.evaluations if solver is not None else 0,
         "dt_min_s": stats.dt_min_s if stats.steps else None,
         "dt_max_s": stats.dt_max_s if stats.steps else None,
         **(fluid_summary(scene, solver, stats, loop.adaptivity) if solver is not None else {}),
+        **({"time_steps_by_level": loop.integrator.summary(solver, stats.wall_time_s)}
+           if isinstance(loop.integrator, LevelSteps) else {}),
         **({"solids": [solid_summary(b, stats) for b in scene.solids]
                        + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
            if scene.solids or scene.elastic else {}),

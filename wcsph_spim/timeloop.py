@@ -191,7 +191,7 @@ def stable_dt(loop: TimeLoop) -> float:
         return loop.fixed_dt_s
     if loop.solver is not None:
         body_speed = max((b.speed for b in loop.bodies), default=0.0)
-        return loop.solver.stable_dt(loop.cfl, body_speed)
+        return loop.integrator.stable_dt(loop.solver, loop.cfl, body_speed)
     return min(s.solver.stable_dt for s in loop._all_solids())
 
 
@@ -214,6 +214,8 @@ def checkpointed_parts(loop: TimeLoop) -> list:
         out += [("fluid", loop.solver), ("particles", loop.solver.state), ("rates", loop.solver.rates)]
     if loop.adaptivity is not None:
         out.append(("adaptivity", loop.adaptivity))
+    if isinstance(loop.integrator, Checkpointed) and loop.integrator.CHECKPOINT_FIELDS:
+        out.append(("integrator", loop.integrator))      # the time steps by level: each level's steps
     out += [(f"body{i}_motion", body.motion) for i, body in enumerate(loop.bodies)]
     for i, solid in enumerate(loop.solids):
         out += [(f"solid{i}", solid.solver), (f"solid{i}_carrier", solid.solver.carrier)]

@@ -66,6 +66,13 @@ def split_run(case: Path, overrides: list[str], t_mid: float, t_end: float, root
     (DAM, ["discretisation.dx_m=0.1", "discretisation.split_merge={interval_steps: 5}",    # the count changes
            "discretisation.refinement=[{dx_m: 0.05, x_min_m: 0.6, x_max_m: 1.6, y_min_m: 0.6, y_max_m: 1.6}]",
            "output.field_interval_s=0.1"], 0.3, 0.6),
+    (DAM, ["discretisation.dx_m=0.1", "discretisation.split_merge={interval_steps: 5}",    # ... with steps by level
+           "discretisation.refinement=[{dx_m: 0.025, x_min_m: 0.6, x_max_m: 1.6, y_min_m: 0.6, y_max_m: 1.6}]",
+           "discretisation.time_steps_by_level=true", "output.field_interval_s=0.1"], 0.3, 0.6),
+    (CASES / "heeled_wedge_drop.yaml", ["discretisation.dx_m=0.04", "output.field_interval_s=null",  # 3 DOF, by level
+                                        "discretisation.refinement=[{dx_m: 0.01, x_min_m: -0.4, x_max_m: 0.4, "
+                                        "y_min_m: -0.3, y_max_m: 0.1}]", "discretisation.time_steps_by_level=true"],
+     0.004, 0.008),
 ])
 def test_resumed_run_equals_the_run_never_stopped_bitwise_on_one_thread(case, overrides, t_mid, t_end, tmp_path):
     threads = numba.get_num_threads()

@@ -82,6 +82,15 @@ def _discretisation(case) -> Iterator[str]:
                    f"(here {movers}) and needs discretisation.split_merge")
     if d.split_merge is not None and not d.refinement:
         yield "discretisation.split_merge needs discretisation.refinement (a map of finer water)"
+    if d.time_steps_by_level and not d.refinement:
+        yield "discretisation.time_steps_by_level needs discretisation.refinement (levels to step apart)"
+    if d.time_steps_by_level and case.time.integrator != "predict_evaluate_correct":
+        yield (f"discretisation.time_steps_by_level steps each level with the PEC integrator: time.integrator "
+               f"must be 'predict_evaluate_correct' (got '{case.time.integrator}'; fluid.formulation "
+               f"'{case.fluid.formulation}')")
+    if d.time_steps_by_level and case.time.fixed_dt_s is not None:
+        yield (f"discretisation.time_steps_by_level chooses each level's step: time.fixed_dt_s must be null "
+               f"(got {case.time.fixed_dt_s} s)")
     if d.refinement and case.fluid.shifting is not None:
         yield "fluid.shifting is not available with discretisation.refinement (it assumes one spacing)"
 

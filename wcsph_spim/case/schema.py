@@ -159,6 +159,10 @@ class Discretisation(Strict):
     split_merge: Optional[SplitMerge] = Field(
         None, description="split water entering finer water and merge water leaving it; null (the default): "
         "particles keep their start spacing (enough for a short impact inside a box)")
+    time_steps_by_level: bool = Field(
+        False, description="each level of refinement at its own stable step, a power-of-two multiple of the "
+        "finest, the levels meeting at the coarsest (docs/NUMERICS-notes.md, 'Time steps by level'); false: every "
+        "particle takes the finest level's step")
     smoothing_length_ratio: float = Field(
         1.3, description="smoothing length h / dx [-] (kernel support 2h)", ge=1.0, le=2.0)
     wall_layers: Optional[int] = Field(

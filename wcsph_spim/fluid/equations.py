@@ -93,7 +93,7 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
                 hydrostatic_correction, gx, gy, col_of, row_of, level_of, levels_i, levels_f, cell_start,
                 sorted_index, first_row, strip_rows, n_strips, ax, ay, drho, group_accel, kernel_sum, dummy_force,
-                pack, acc, n_threads):
+                pack, acc, n_threads, level_bin, active_bin, weight):
     """Rates of the fluid particles, each pair visited once. `pack` (n x 9) and `acc` (n x 4) are
     scratch in cell order: the neighbours' data, and the sums (ax, ay, drho, kernel sum);
     `n_threads` (numba.get_num_threads()) only deals the strips out, it changes no result.
@@ -125,6 +125,13 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     its own rows and the strip above, so the even strips run in parallel, then the odd ones. Each
     sum is added in the same order whatever the number of threads (docs/NUMERICS-notes.md item 6;
     tests/fluid/test_equations_brute_force.py checks against all pairs).
+
+    Time steps by level (level_stepping.py): `level_bin[l]` is the time bin of level l (its step
+    2^bin times the finest), and only the pairs whose finer-stepped end is in bin `active_bin` are
+    visited, by the same one-end rule. `weight` 0: every bin 0, the rates written as above; `weight`
+    > 0 (the event's step [s]): the pair sums, times `weight`, are added to ax, ay, drho, kernel_sum
+    and dummy_force, without gravity and the kernel sum's self term (the stepper adds them once a
+    particle's step), and group_accel holds this call's pairs alone.
     """
     n_groups = group_accel.shape[1]
     n_levels = levels_i.shape[0]
@@ -147,7 +154,7 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         acc[k, 0] = 0.0
         acc[k, 1] = 0.0
         acc[k, 2] = 0.0
-        acc[k, 3] = NORM_2D / (h[b] * h[b]) * pack[k, 6]          # the kernel sum's self term
+        acc[k, 3] = NORM_2D / (h[b] * h[b]) * pack[k, 6] if weight == 0.0 else 0.0   # the kernel sum's self term
     for a in prange(n_fluid):
         for g in range(n_groups):
             group_accel[a, g, 0] = 0.0
@@ -165,6 +172,9 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
                 continue
             r0 = first_row + (2 * s + parity) * strip_rows        # finest rows of the strip
             for lv in range(n_levels):
+                if level_bin[lv] < active_bin:
+                    continue                        # every pair of this level has a finer-stepped end
+                own_level = level_bin[lv] == active_bin
                 base, nwx, nwy = levels_i[lv, BASE], levels_i[lv, NWX], levels_i[lv, NWY]
                 reach = cross_reach[lv, lv]
                 for cy in range(max((r0 >> lv) - levels_i[lv, CY_LO], 0),
@@ -172,13 +182,14 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
                     for cx in range(nwx):
                         c = base + cy * nwx + cx
                         for ka in range(cell_start[c], cell_start[c + 1]):
-                            _pair_rates_window(ka, ka + 1, cy, min(cy + reach + 1, nwy), max(cx - reach, 0),
-                                               min(cx + reach + 1, nwx), base, nwx, -1, pack[ka, 8], n_fluid,
-                                               cell_start, sorted_index, group, row_of, pack, acc, group_accel,
-                                               c0, alpha, delta, hydrostatic, gx, gy)
+                            if own_level:
+                                _pair_rates_window(ka, ka + 1, cy, min(cy + reach + 1, nwy), max(cx - reach, 0),
+                                                   min(cx + reach + 1, nwx), base, nwx, -1, pack[ka, 8], n_fluid,
+                                                   cell_start, sorted_index, group, row_of, pack, acc, group_accel,
+                                                   c0, alpha, delta, hydrostatic, gx, gy)
                             a = sorted_index[ka]
                             for m in range(n_levels):
-                                if m == lv:
+                                if m == lv or min(level_bin[lv], level_bin[m]) != active_bin:
                                     continue
                                 # across levels: the pairs with particles on this row or above
                                 y_lo, y_hi, x_lo, x_hi, m_base, m_nwx = level_window(col_of[a], row_of[a], m,
@@ -192,7 +203,16 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
                                                    group_accel, c0, alpha, delta, hydrostatic, gx, gy)
     for k in prange(n_listed):
         a = sorted_index[k]
-        if a < n_fluid:
+        if weight > 0.0:                   # an event of the steps by level: the weighted sums added
+            if a < n_fluid:
+                ax[a] += weight * acc[k, 0]
+                ay[a] += weight * acc[k, 1]
+                drho[a] += weight * acc[k, 2]
+                kernel_sum[a] += weight * acc[k, 3]
+            elif dummy_force.shape[0] > 0:
+                dummy_force[a - n_fluid, 0] += weight * mass[a] * acc[k, 0]
+                dummy_force[a - n_fluid, 1] += weight * mass[a] * acc[k, 1]
+        elif a < n_fluid:
             ax[a] = acc[k, 0] + gx
             ay[a] = acc[k, 1] + gy
             drho[a] = acc[k, 2]

@@ -7,6 +7,8 @@ All arrays are allocated once, at construction.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numba
 import numpy as np
 
@@ -39,6 +41,18 @@ class LevelN:
         self.is_present = True
 
 
+@dataclass
+class LevelEvent:
+    """One evaluation of the time steps by level (level_stepping.py): the bin of each grid level,
+    the bin whose pairs are visited, the weight [s] the sums are added with, and where they go
+    (ax, ay, drho, group_accel, kernel_sum, dummy_force of `fluid_rates`)."""
+
+    level_bin: np.ndarray
+    active_bin: int
+    weight_s: float
+    sums: tuple
+
+
 class FluidSolver(Checkpointed):
     CHECKPOINT_FIELDS = ('evaluations', '_kernel_sum_ready')
 
@@ -59,6 +73,7 @@ class FluidSolver(Checkpointed):
         self.solid_boxes = np.ascontiguousarray(solid_boxes, dtype=np.float64)
         self.evaluations = 0
         self._kernel_sum_ready = False
+        self._one_bin = (np.zeros(self.grid.n_levels, np.int64), 0, 0.0)   # every level in bin 0: all pairs
         self._extremes_scratch = (np.zeros((64, 4)), np.full(64, -1, np.int64))   # per-chunk maxima
         self.forces_scratch = np.zeros((64, max(n_groups, 1), 2))                   # per-chunk sums (readings.py)
         self._allocate_scratch()
@@ -109,13 +124,27 @@ class FluidSolver(Checkpointed):
         self.evaluations += 1
         self._extremes = None
 
-    def pair_rates(self) -> None:
-        """`fluid_rates` of the present state on the present cell list (after the pressures)."""
+    def pair_rates(self, event: "LevelEvent | None" = None) -> None:
+        """`fluid_rates` of the present state on the present cell list (after the pressures): into
+        the rates, or (`event`, time steps by level) only the pairs of one time bin, added with the
+        event's weight into the event's sums."""
         s, r, p = self.state, self.rates, self.params
+        if event is None:
+            out, select = (r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, r.dummy_force), self._one_bin
+        else:
+            out, select = event.sums, (event.level_bin, event.active_bin, event.weight_s)
         eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, s.h,
                        p.c0, p.rho0, p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy,
-                       *self.grid.pair_args(), r.ax, r.ay, r.drho, r.group_accel, r.kernel_sum, r.dummy_force,
-                       self._neighbour_pack, self._pair_sums, numba.get_num_threads())
+                       *self.grid.pair_args(), *out, self._neighbour_pack, self._pair_sums, numba.get_num_threads(),
+                       *select)
+
+    def pressures_and_pair_rates(self, event: "LevelEvent") -> None:
+        """An event of the time steps by level: the cell list, the pressures and one bin's pairs of
+        the present (predicted) state."""
+        self.build_cell_list()
+        self._pressures()
+        self.pair_rates(event)
+        self._extremes = None
 
     def refresh_pressures(self) -> None:
         """The cell list and the pressures of the present state, without the rates: what probes and

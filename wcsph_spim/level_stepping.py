@@ -1,0 +1,178 @@
+"""Time steps by level (`discretisation.time_steps_by_level`): each level of refinement advances at
+its own stable step, 2^b times the finest step dt_0 (its time bin b); the levels meet at the cycle,
+2^B dt_0, B the largest bin. docs/NUMERICS-notes.md, "Time steps by level".
+
+The scheme is the PEC integrator (integrators.py) of every particle at its own step, with the pairs
+shared out in time so that the exchange stays exact:
+- a pair is evaluated at the midpoints of its finer-stepped end's steps (half-unit times of odd
+  multiples of 2^b inside the cycle), with that end's step as the weight; both ends add the same
+  weighted impulse, so momentum is kept to round-off and mass (particles' own) exactly;
+- at an event every particle stands at its predicted state, tau into its own step, from the rates of
+  its last step (`predict_fluid`); the bodies and the elastic nodes stand where they will be then;
+- a particle's step ends with the sums of its events (`finish_steps`): a pair of its own bin enters
+  once with its full step, a pair with a finer-stepped neighbour at each of that one's midpoints;
+- the bodies, the elastic solids and the impulse bookkeeping take the cycle as one PEC step, with
+  the cycle's mean loads (the impulses over it divided by its length).
+
+As in hierarchical time bins (GADGET-2, Springel 2005, MNRAS 364; SWIFT), neighbouring levels'
+bins differ by at most one, so no pair joins steps more than a factor two apart; unlike them the
+pair impulses are shared, not computed from each end's side, which keeps momentum exact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .core import Checkpointed
+from .fluid import level_passes as lp
+from .fluid.solver import FluidSolver, LevelEvent
+from .integrators import PredictEvaluateCorrect, Systems
+
+
+# a level keeps its bin when its step is up to 7 % short of 2^b dt_0 (2^-0.1), the finest step
+# shrinking to fit: without the margin a coarse level a little faster than the fine one (a ratio of
+# 1.99) fell to bin 0 at 40 % of the still tank's cycles
+BIN_MARGIN_LOG2 = 0.1
+
+
+def level_bins(dt_levels: np.ndarray) -> tuple[float, np.ndarray]:
+    """(dt_0, bins) from each grid level's stable step (inf for a level without water): bin b_l the
+    largest with 2^b within 7 % of the level's step over the smallest, neighbouring levels' bins at
+    most one apart (levels without water take what their neighbours allow), and dt_0 the largest
+    finest step with every level's 2^b dt_0 within its stable step."""
+    dt_min = float(np.min(dt_levels))
+    with np.errstate(divide="ignore"):
+        ratio = np.log2(dt_levels / dt_min)
+    bins = np.where(np.isfinite(ratio), np.floor(ratio + BIN_MARGIN_LOG2), 60).astype(np.int64)
+    for lv in range(1, bins.size):                 # upward: at most one coarser than the level below
+        bins[lv] = min(bins[lv], bins[lv - 1] + 1)
+    for lv in range(bins.size - 2, -1, -1):        # downward: at most one coarser than the level above
+        bins[lv] = min(bins[lv], bins[lv + 1] + 1)
+    bins = np.maximum(bins, 0)
+    return float(np.min(dt_levels / 2.0 ** bins)), bins
+
+
+def trailing_zeros(n: int) -> int:
+    return (n & -n).bit_length() - 1
+
+
+class LevelSteps(PredictEvaluateCorrect, Checkpointed):
+    """The PEC step of each level at its own step; one `step` of the time loop is one cycle."""
+
+    name = "time_steps_by_level"
+    CHECKPOINT_FIELDS = ("level_steps", "particle_updates")
+
+    def __init__(self, n_levels: int):
+        self.level_steps = np.zeros(n_levels, np.int64)    # steps taken by each grid level's particles
+        self.particle_updates = 0                           # fluid particle-steps, each at its own step
+        self._counts = np.zeros(n_levels)
+        self._level_of = np.zeros(0, np.int64)       # each fluid particle's level, taken with the bins
+        self.bins = np.zeros(n_levels, np.int64)           # of the cycle being prepared or taken
+        self._sums = None
+
+    # -- the cycle and its bins --------------------------------------------------------------
+    def stable_dt(self, fluid: FluidSolver, cfl: float, body_speed: float) -> float:
+        """The cycle's stable length 2^B dt_0, each level's step from paper eq. 4 with its own h and
+        its own particles' speed and acceleration (the bodies' speed for every level)."""
+        fluid.extremes()               # the guard's: a non-finite rate is caught before the bins
+        g, s = fluid.grid, fluid.state
+        if self._level_of.size != s.n_fluid:
+            self._level_of = np.zeros(s.n_fluid, np.int64)
+        ext = lp.level_extremes(s.n_fluid, s.h, fluid.h_min, g.n_levels, s.vx, s.vy, fluid.rates.ax, fluid.rates.ay,
+                                self._level_of)
+        h = fluid.h_min * 2.0 ** np.arange(g.n_levels)
+        c = fluid.params.c0 + np.maximum(ext[:, 0], body_speed)
+        dt = cfl * h / c
+        with np.errstate(divide="ignore"):
+            dt = np.minimum(dt, np.where(ext[:, 1] > 0.0, 0.25 * np.sqrt(h / ext[:, 1]), np.inf))
+        dt[ext[:, 2] == 0] = np.inf
+        self._counts = ext[:, 2]
+        if not np.isfinite(dt).any():
+            dt[:] = cfl * h / fluid.params.c0
+        dt0, self.bins = level_bins(dt)
+        return dt0 * 2 ** int(self.bins.max())
+
+    # -- the cycle ---------------------------------------------------------------------------
+    def _event_sums(self, fluid: FluidSolver) -> tuple:
+        nf, r = fluid.state.n_fluid, fluid.rates
+        if self._sums is None or self._sums[0].size != nf or self._sums[3].shape != r.group_accel.shape:
+            self._sums = (np.zeros(nf), np.zeros(nf), np.zeros(nf), np.zeros_like(r.group_accel), np.zeros(nf),
+                          np.zeros_like(r.dummy_force))
+            self._group_sum = np.zeros_like(r.group_accel)
+        for arr in (*self._sums, self._group_sum):
+            arr[...] = 0.0
+        return self._sums
+
+    def step(self, systems: Systems, t_n: float, dt: float) -> int:
+        """One cycle of length dt; returns the most solid substeps taken in it."""
+        fluid = systems.fluid
+        if fluid is None:
+            return systems.advance_solids(t_n, dt)
+        top = int(self.bins.max())
+        dt0 = dt / 2 ** top
+        s, r, n = fluid.state, fluid.rates, fluid.level_n.arrays
+        load_before = systems.body_loads(systems.forces()).copy()
+        systems.save()
+        sums = self._event_sums(fluid)
+        lv_of = self._level_of
+        for t_half in range(1, 2 << top):
+            if t_half % 2 == 0:
+                lp.finish_steps(s.n_fluid, t_half, dt0, lv_of, self.bins, fluid.params.gx, fluid.params.gy, s.h,
+                                s.mass, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
+                                r.kernel_sum, sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
+            active = trailing_zeros(t_half)
+            tau = 0.5 * t_half * dt0
+            lp.predict_fluid(s.n_fluid, t_half, 0.5 * dt0, lv_of, self.bins, n["x"], n["y"], n["vx"], n["vy"],
+                             n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho)
+            self._place_solids(systems, t_n, tau, load_before)
+            weight = dt0 * (1 << active)
+            fluid.pressures_and_pair_rates(LevelEvent(self.bins, active, weight, sums))
+            lp.add_scaled(self._group_sum, weight / dt, sums[3])
+        lp.finish_steps(s.n_fluid, 2 << top, dt0, lv_of, self.bins, fluid.params.gx, fluid.params.gy, s.h, s.mass,
+                        n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho, r.kernel_sum,
+                        sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
+        fluid.level_n.is_present = True
+        fluid.moved()
+        steps = (1 << top) >> np.minimum(self.bins, top)
+        self.level_steps += steps
+        self.particle_updates += int(np.dot(steps, self._counts))
+        return self._end_cycle(systems, t_n, dt, load_before)
+
+    def _place_solids(self, systems: Systems, t_n: float, tau: float, load_before: np.ndarray) -> None:
+        """The bodies and the elastic nodes where the event sees them: tau into the cycle, each body
+        predicted from its level n with the last cycle's load (as the PEC predictor)."""
+        for body, load in zip(systems.bodies, load_before):
+            body.motion.advance(t_n, 0.0, load)        # the present back to level n
+            body.motion.advance(t_n, tau, load)
+            body.place(systems.fluid.state)
+        for e in systems.elastic:
+            e.place(systems.fluid.state, ahead_s=tau)
+
+    def _end_cycle(self, systems: Systems, t_n: float, dt: float, load_before: np.ndarray) -> int:
+        """The cycle's mean loads (its impulses over dt) into the rates' group accelerations and node
+        forces; the bodies' PEC final stage and bookkeeping with them, the solids over the cycle."""
+        fluid, r = systems.fluid, systems.fluid.rates
+        np.copyto(r.group_accel, self._group_sum)
+        np.multiply(self._sums[5], 1.0 / dt, out=r.dummy_force)
+        systems.rates_current = False
+        systems._forces = None
+        systems.loads_current = False
+        forces = systems.forces()
+        loads = systems.body_loads(forces) if systems.bodies else None
+        systems.accept(dt, forces)
+        for i, body in enumerate(systems.bodies):
+            body.motion.advance(t_n, 0.0, load_before[i])
+            body.motion.advance(t_n, 0.5 * dt, load_before[i])   # the midpoint velocity of the predictor
+            body.motion.advance(t_n, dt, loads[i])
+            body.place(fluid.state)
+        return systems.advance_solids(t_n, dt)
+
+    def summary(self, fluid: FluidSolver, wall_time_s: float) -> dict:
+        """Each grid level's fluid particles (at the end) and steps, levels without water left out;
+        the particle-updates (each particle counted at its own steps) and their rate."""
+        counts = np.bincount(self._level_of, minlength=self.level_steps.size)
+        h = fluid.h_min * 2.0 ** np.arange(self.level_steps.size)
+        return {"levels": [{"h_m": float(hh), "fluid_particles": int(c), "steps": int(k)}
+                           for hh, c, k in zip(h, counts, self.level_steps) if c > 0],
+                "particle_updates": self.particle_updates,
+                "particle_updates_per_s": self.particle_updates / wall_time_s if wall_time_s > 0 else None}
