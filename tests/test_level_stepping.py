@@ -52,7 +52,8 @@ def wedge_in_two_levels(tmp_path_factory):
 def test_fluid_momentum_changes_by_weight_minus_wall_and_body_impulses_to_round_off(wedge_in_two_levels):
     result, h = wedge_in_two_levels[True]
     levels = result.summary["time_steps_by_level"]["levels"]
-    assert [lv["steps"] for lv in levels] == [4 * levels[-1]["steps"], 2 * levels[-1]["steps"], levels[-1]["steps"]]
+    fine, band, coarse = (lv["steps"] for lv in levels)
+    assert coarse < band < fine <= 2 * band <= 4 * coarse    # each level at most twice its coarser neighbour's
     mass = result.summary["fluid_mass_kg_per_m"]
     for axis, g in (("x", 0.0), ("y", -G)):
         change = h[f"fluid_momentum_{axis}_kg_m_per_s_per_m"] - h[f"fluid_momentum_{axis}_kg_m_per_s_per_m"][0]
@@ -70,6 +71,8 @@ def test_levels_at_their_own_steps_give_the_force_of_every_particle_at_the_fines
     assert mean_b == pytest.approx(mean_a, rel=0.02)
     assert levels.summary["time_steps_by_level"]["particle_updates"] < 0.6 * single.summary["steps"] * \
         single.summary["particles"]["fluid"]
+    # the finest level takes the steps one step for all would (within the 7 % bin margin)
+    assert levels.summary["time_steps_by_level"]["levels"][0]["steps"] == pytest.approx(single.summary["steps"], rel=0.08)
     assert b["water_kinetic_energy_J_per_m"][-1] == pytest.approx(a["water_kinetic_energy_J_per_m"][-1], rel=0.02)
 
 

@@ -25,6 +25,7 @@ second order (tests/test_timeloop.py) and differ in one thing, the rates of the 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -135,6 +136,11 @@ class PredictorCorrector:
         """Rates for choosing dt and for the predictor: those of phi^n."""
         if systems.fluid is not None and not systems.rates_current:
             systems.evaluate()
+
+    @staticmethod
+    def fit_step(remaining_s: float, stable_s: float) -> float:
+        """The step that covers the time to the next sample in equal steps within the stable one."""
+        return remaining_s / math.ceil(remaining_s / stable_s - 1e-9)
 
     def stable_dt(self, fluid: FluidSolver, cfl: float, body_speed: float) -> float:
         """The fluid's CFL and force step (FluidSolver.stable_dt), every particle at the finest h."""

@@ -21,6 +21,8 @@ pair impulses are shared, not computed from each end's side, which keeps momentu
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .core import Checkpointed
@@ -67,6 +69,7 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         self.particle_updates = 0                           # fluid particle-steps, each at its own step
         self._counts = np.zeros(n_levels)
         self._level_of = np.zeros(0, np.int64)       # each fluid particle's level, taken with the bins
+        self._bits = np.zeros(0, np.int64)           # which events list each particle (`_listed`)
         self.bins = np.zeros(n_levels, np.int64)           # of the cycle being prepared or taken
         self._sums = None
 
@@ -92,6 +95,18 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         dt0, self.bins = level_bins(dt)
         return dt0 * 2 ** int(self.bins.max())
 
+    def fit_step(self, remaining_s: float, stable_s: float) -> float:
+        """The cycle towards the next sample: the finest step that covers the time left in equal
+        steps within the stable one (as one step for all would take it), and a cycle of fewer bins
+        where fewer finest steps than a full cycle are left, so that no sample costs finest steps
+        beyond a single step's."""
+        top = int(self.bins.max())
+        n_fine = math.ceil(remaining_s / (stable_s / 2 ** top) - 1e-9)
+        if n_fine < 2 ** top:
+            top = n_fine.bit_length() - 1
+            np.minimum(self.bins, top, out=self.bins)
+        return remaining_s / n_fine * 2 ** top
+
     # -- the cycle ---------------------------------------------------------------------------
     def _event_sums(self, fluid: FluidSolver) -> tuple:
         nf, r = fluid.state.n_fluid, fluid.rates
@@ -115,6 +130,7 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         systems.save()
         sums = self._event_sums(fluid)
         lv_of = self._level_of
+        bits = self._listed(fluid, dt)
         for t_half in range(1, 2 << top):
             if t_half % 2 == 0:
                 lp.finish_steps(s.n_fluid, t_half, dt0, lv_of, self.bins, fluid.params.gx, fluid.params.gy, s.h,
@@ -123,11 +139,11 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
             active = trailing_zeros(t_half)
             tau = 0.5 * t_half * dt0
             lp.predict_fluid(s.n_fluid, t_half, 0.5 * dt0, lv_of, self.bins, n["x"], n["y"], n["vx"], n["vy"],
-                             n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho)
+                             n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho, bits, active)
             self._place_solids(systems, t_n, tau, load_before)
             weight = dt0 * (1 << active)
-            fluid.pressures_and_pair_rates(LevelEvent(self.bins, active, weight, sums))
-            lp.add_scaled(self._group_sum, weight / dt, sums[3])
+            fluid.pressures_and_pair_rates(LevelEvent(self.bins, active, weight, sums, bits))
+            lp.add_scaled(self._group_sum, weight / dt, sums[3], bits, active)
         lp.finish_steps(s.n_fluid, 2 << top, dt0, lv_of, self.bins, fluid.params.gx, fluid.params.gy, s.h, s.mass,
                         n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho, r.kernel_sum,
                         sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
@@ -137,6 +153,23 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         self.level_steps += steps
         self.particle_updates += int(np.dot(steps, self._counts))
         return self._end_cycle(systems, t_n, dt, load_before)
+
+    def _listed(self, fluid: FluidSolver, dt: float) -> np.ndarray:
+        """Which particles each bin's events list (`listed_bits`): those within 4 h_max (a pair's
+        support, and a listed dummy's own) and the cycle's travel of a particle of that bin, on
+        blocks of one coarsest support."""
+        s, g = fluid.state, fluid.grid
+        if self._bits.size != s.n:
+            self._bits = np.zeros(s.n, np.int64)
+        h_max = float(g.levels_f[-1, 1])
+        vmax, amax = fluid.extremes()[:2]
+        nf = s.n_fluid
+        wall_speed = float(np.sqrt((s.vx[nf:] ** 2 + s.vy[nf:] ** 2).max())) if s.n > nf else 0.0
+        travel = 2.0 * (dt * max(vmax, wall_speed) + 0.5 * dt * dt * amax)
+        block = 2.0 * h_max
+        dilate = int(np.ceil((4.0 * h_max + travel) / block + 1e-9))
+        lp.listed_bits(s.x, s.y, s.h, fluid.h_min, self.bins, g.x0, g.y0, block, dilate, self._bits)
+        return self._bits
 
     def _place_solids(self, systems: Systems, t_n: float, tau: float, load_before: np.ndarray) -> None:
         """The bodies and the elastic nodes where the event sees them: tau into the cycle, each body

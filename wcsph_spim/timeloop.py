@@ -203,7 +203,7 @@ def step_dt(loop: TimeLoop) -> float:
         raise SimulationError("dt_collapse", f"time step {dt:.3g} s fell below the floor "
                               f"{loop.dt_floor_s:g} s at t = {loop.stats.t_s:.6g} s, step {loop.step}")
     remaining = min(loop.next_sample, loop.end_time_s) - loop.stats.t_s
-    return remaining / math.ceil(remaining / dt - 1e-9)
+    return loop.integrator.fit_step(remaining, dt)
 
 
 def checkpointed_parts(loop: TimeLoop) -> list:

@@ -155,10 +155,10 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         acc[k, 1] = 0.0
         acc[k, 2] = 0.0
         acc[k, 3] = NORM_2D / (h[b] * h[b]) * pack[k, 6] if weight == 0.0 else 0.0   # the kernel sum's self term
-    for a in prange(n_fluid):
-        for g in range(n_groups):
-            group_accel[a, g, 0] = 0.0
-            group_accel[a, g, 1] = 0.0
+        if b < n_fluid:
+            for g in range(n_groups):
+                group_accel[b, g, 0] = 0.0
+                group_accel[b, g, 1] = 0.0
     cross_reach = np.empty((n_levels, n_levels), np.int64)     # cells of level m that a level-l particle visits
     for lv in range(n_levels):
         for m in range(n_levels):

@@ -13,11 +13,14 @@ from .kernel import NORM_2D
 
 @njit(cache=True, parallel=True)
 def predict_fluid(n_fluid, t_half, half_dt, level_of, level_bin, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho,
-                  x, y, vx, vy, rho):
-    """Each particle at the event time, tau into its own step, from its level n with the rates of
-    its last step (the predictor of NUMERICS.md section 1, "Integration", at any tau):
-    r = r^n + tau (v^n + tau a / 2), v = v^n + tau a, rho = rho^n + tau drho/dt."""
+                  x, y, vx, vy, rho, listed_bits, select_bit):
+    """Each particle the event lists (`select_bit` of `listed_bits`) at the event time, tau into its
+    own step, from its level n with the rates of its last step (the predictor of NUMERICS.md
+    section 1, "Integration", at any tau): r = r^n + tau (v^n + tau a / 2), v = v^n + tau a,
+    rho = rho^n + tau drho/dt."""
     for i in prange(n_fluid):
+        if (listed_bits[i] >> select_bit) & 1 == 0:
+            continue
         period = 2 << level_bin[level_of[i]]
         tau = (t_half % period) * half_dt
         x[i] = x_n[i] + tau * (vx_n[i] + 0.5 * tau * ax[i])
@@ -62,26 +65,72 @@ def finish_steps(n_fluid, t_half, dt0, level_of, level_bin, gx, gy, h, mass, x_n
 
 
 @njit(cache=True, parallel=True)
-def add_scaled(out, weight, src):
-    """out += weight src for (n, groups, 2) arrays, parallel over n (the groups' accelerations of an
-    event)."""
+def add_scaled(out, weight, src, listed_bits, select_bit):
+    """out += weight src for (n, groups, 2) arrays over the listed particles, in parallel (the groups'
+    accelerations of an event)."""
     for i in prange(src.shape[0]):
+        if (listed_bits[i] >> select_bit) & 1 == 0:
+            continue
         for g in range(src.shape[1]):
             out[i, g, 0] += weight * src[i, g, 0]
             out[i, g, 1] += weight * src[i, g, 1]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def level_extremes(n_fluid, h, h_min, n_levels, vx, vy, ax, ay, level_of):
     """(n_levels, 3): each level's largest speed [m/s], acceleration [m/s^2] and fluid count; writes
-    each fluid particle's level (h = h_min 2^level) into `level_of`."""
+    each fluid particle's level (h = h_min 2^level) into `level_of`. Parallel over 64 chunks, reduced
+    in a fixed order."""
+    n_chunks = 64
+    size = (n_fluid + n_chunks - 1) // n_chunks
+    part = np.zeros((n_chunks, n_levels, 3))
+    for c in prange(n_chunks):
+        for i in range(c * size, min((c + 1) * size, n_fluid)):
+            lv = int(np.log2(h[i] / h_min) + 0.5)
+            level_of[i] = lv
+            part[c, lv, 0] = max(part[c, lv, 0], vx[i] * vx[i] + vy[i] * vy[i])
+            part[c, lv, 1] = max(part[c, lv, 1], ax[i] * ax[i] + ay[i] * ay[i])
+            part[c, lv, 2] += 1.0
     out = np.zeros((n_levels, 3))
-    for i in range(n_fluid):
-        lv = int(np.log2(h[i] / h_min) + 0.5)
-        level_of[i] = lv
-        out[lv, 0] = max(out[lv, 0], vx[i] * vx[i] + vy[i] * vy[i])
-        out[lv, 1] = max(out[lv, 1], ax[i] * ax[i] + ay[i] * ay[i])
-        out[lv, 2] += 1.0
+    for c in range(n_chunks):
+        for lv in range(n_levels):
+            out[lv, 0] = max(out[lv, 0], part[c, lv, 0])
+            out[lv, 1] = max(out[lv, 1], part[c, lv, 1])
+            out[lv, 2] += part[c, lv, 2]
     out[:, 0] = np.sqrt(out[:, 0])
     out[:, 1] = np.sqrt(out[:, 1])
     return out
+
+
+@njit(cache=True, parallel=True)
+def listed_bits(x, y, h, h_min, level_bin, x0, y0, block, dilate, out):
+    """out[i]: bit b set where particle i (fluid or dummy) lies within `dilate` blocks of square
+    blocks of side `block` [m] of a particle of bin b: the particles an event of bin b lists (its
+    pairs' ends, and the water around every listed dummy). Bins by level, h = h_min 2^level."""
+    n = x.size
+    col = np.empty(n, np.int64)
+    row = np.empty(n, np.int64)
+    bit = np.empty(n, np.int64)
+    for i in prange(n):
+        col[i] = max(int((x[i] - x0) / block), 0)
+        row[i] = max(int((y[i] - y0) / block), 0)
+        bit[i] = 1 << level_bin[min(int(np.log2(h[i] / h_min) + 0.5), level_bin.size - 1)]
+    ncx, ncy = col.max() + 1, row.max() + 1
+    cells = np.zeros((ncy, ncx), np.int64)
+    for i in range(n):
+        cells[row[i], col[i]] |= bit[i]
+    wide = np.zeros((ncy, ncx), np.int64)                # the OR over the window, along x then y
+    for r in range(ncy):
+        for c in range(ncx):
+            acc = 0
+            for cc in range(max(c - dilate, 0), min(c + dilate + 1, ncx)):
+                acc |= cells[r, cc]
+            wide[r, c] = acc
+    for r in range(ncy):
+        for c in range(ncx):
+            acc = 0
+            for rr in range(max(r - dilate, 0), min(r + dilate + 1, ncy)):
+                acc |= wide[rr, c]
+            cells[r, c] = acc
+    for i in prange(n):
+        out[i] = cells[row[i], col[i]]

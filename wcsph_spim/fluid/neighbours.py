@@ -67,11 +67,13 @@ def lattice_cell(px, py, x0, y0, inv_cell):
 
 
 @njit(cache=True, parallel=True)
-def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of, level_of, bounds):
+def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of, level_of, bounds, listed_bits,
+           select_bit):
     """Each particle's finest-lattice column and row and its level (h = h_min 2^level, to 1e-9);
     `bounds[l]` = (first column, last column, first row, last row) of level l's particles on that
     level's lattice. Returns (particles outside the grid or non-finite, particles whose h is not a
-    level's)."""
+    level's). `select_bit` >= 0 lists only the particles with that bit of `listed_bits` set (an
+    event of the time steps by level: the rest are left out of the cells, as if absent)."""
     outside = 0
     off_level = 0
     for i in prange(x.size):
@@ -83,6 +85,10 @@ def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of,
         if abs(h[i] - level_h) > 1e-9 * level_h:
             off_level += 1
         level_of[i] = lv
+        if select_bit >= 0 and (listed_bits[i] >> select_bit) & 1 == 0:
+            col_of[i] = -1
+            row_of[i] = -1
+            continue
         cx = int(np.floor((x[i] - x0) * inv_cell)) if np.isfinite(x[i]) else -1
         cy = int(np.floor((y[i] - y0) * inv_cell)) if np.isfinite(y[i]) else -1
         if cx < 0 or cy < 0 or cx >= ncx or cy >= ncy:
@@ -212,15 +218,18 @@ class CellGrid:
     def y_max(self) -> float:
         return self.y0 + self.ncy * self.cell_size
 
-    def build(self, x: np.ndarray, y: np.ndarray, h: np.ndarray | None = None) -> int:
+    def build(self, x: np.ndarray, y: np.ndarray, h: np.ndarray | None = None,
+              listed: tuple[np.ndarray, int] = (np.zeros(0, np.int64), -1)) -> int:
         """Sort particles into their levels' cells; returns the number outside the grid. Without `h`
-        every particle has the finest level's."""
+        every particle has the finest level's. `listed` (bits, bit): only the particles with that
+        bit set (see `locate`); by default all."""
         if h is None:
             h = np.full(x.size, self.h_min)
         if self.col_of.size != x.size:
             self.resize(x.size)
         outside, off_level = locate(x, y, h, self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy,
-                                    self.h_min, self.n_levels, self.col_of, self.row_of, self.level_of, self.bounds)
+                                    self.h_min, self.n_levels, self.col_of, self.row_of, self.level_of, self.bounds,
+                                    *listed)
         if off_level:
             bad = h[np.abs(h / (self.h_min * 2.0 ** np.round(np.log2(h / self.h_min))) - 1.0) > 1e-9]
             raise ValueError(f"CellGrid.build: {off_level} particle(s) with h not h_min 2^l "

@@ -44,13 +44,15 @@ class LevelN:
 @dataclass
 class LevelEvent:
     """One evaluation of the time steps by level (level_stepping.py): the bin of each grid level,
-    the bin whose pairs are visited, the weight [s] the sums are added with, and where they go
-    (ax, ay, drho, group_accel, kernel_sum, dummy_force of `fluid_rates`)."""
+    the bin whose pairs are visited, the weight [s] the sums are added with, where they go (ax, ay,
+    drho, group_accel, kernel_sum, dummy_force of `fluid_rates`), and which particles the cell list
+    holds."""
 
     level_bin: np.ndarray
     active_bin: int
     weight_s: float
     sums: tuple
+    listed_bits: np.ndarray     # per particle: bit b set if it is near a particle of bin b (listed then)
 
 
 class FluidSolver(Checkpointed):
@@ -103,8 +105,10 @@ class FluidSolver(Checkpointed):
         self._allocate_scratch()
         return new_nf - nf
 
-    def build_cell_list(self) -> None:
-        outside = self.grid.build(self.state.x, self.state.y, self.state.h)
+    def build_cell_list(self, listed: tuple[np.ndarray, int] | None = None) -> None:
+        """All particles, or (`listed`: bits and bit) those of an event of the steps by level."""
+        s = self.state
+        outside = self.grid.build(s.x, s.y, s.h) if listed is None else self.grid.build(s.x, s.y, s.h, listed)
         if outside:
             raise left_the_domain(self.state, self.grid, outside)
 
@@ -141,7 +145,7 @@ class FluidSolver(Checkpointed):
     def pressures_and_pair_rates(self, event: "LevelEvent") -> None:
         """An event of the time steps by level: the cell list, the pressures and one bin's pairs of
         the present (predicted) state."""
-        self.build_cell_list()
+        self.build_cell_list((event.listed_bits, event.active_bin))
         self._pressures()
         self.pair_rates(event)
         self._extremes = None
