@@ -20,7 +20,7 @@ import numba
 
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.fluid import equations as eq
-from wcsph_spim.fluid.solver import FluidSolver
+from wcsph_spim.fluid.solver import FluidSolver, stable_dt
 from wcsph_spim.scene import build_scene
 from wcsph_spim.timeloop import TimeLoop
 
@@ -49,7 +49,7 @@ def main() -> None:
             if k % loop.reorder_interval_steps == 0:
                 solver.sort_fluid_by_cell()
             solver.evaluate()
-            dt = solver.stable_dt(cfl)
+            dt = stable_dt(solver, cfl)
             solver.level_n.save(solver.state)
             solver.update_from_level_n(0.5 * dt)
             solver.evaluate()
@@ -84,7 +84,7 @@ def main() -> None:
                                                         p.rho0, p.gx, p.gy, s.dummy_ax, s.dummy_ay, *g.args()),
             "fluid_rates": solver.pair_rates,
             "update": lambda: solver.update_from_level_n(1e-9),
-            "stable_dt": lambda: solver.stable_dt(cfl),
+            "stable_dt": lambda: stable_dt(solver, cfl),
         }
         for name, fn in parts.items():
             fn()

@@ -34,7 +34,7 @@ from .core import Checkpointed
 from .coupling import ElasticBody
 from .fluid import readings
 from .fluid.shifting import shift_fluid
-from .fluid.solver import FluidSolver
+from .fluid.solver import FluidSolver, stable_dt
 from .solid.body import SolidBody
 
 
@@ -69,6 +69,13 @@ class Systems(Checkpointed):
         if self._forces is None:       # e.g. after a checkpoint restored the rates
             self._forces = readings.group_forces(self.fluid)
         return self._forces
+
+    def loads_changed(self) -> None:
+        """The rates' group accelerations and node forces were written outside an evaluation (the
+        time steps by level put a cycle's means there): forces and loads are taken afresh."""
+        self.rates_current = False
+        self._forces = None
+        self.loads_current = False
 
     def save(self) -> None:
         self.fluid.level_n.save(self.fluid.state)
@@ -144,7 +151,7 @@ class PredictorCorrector:
 
     def stable_dt(self, fluid: FluidSolver, cfl: float, body_speed: float) -> float:
         """The fluid's CFL and force step (FluidSolver.stable_dt), every particle at the finest h."""
-        return fluid.stable_dt(cfl, body_speed)
+        return stable_dt(fluid, cfl, body_speed)
 
     def step(self, systems: Systems, t_n: float, dt: float) -> int:
         """One step; returns the most solid substeps taken in it."""

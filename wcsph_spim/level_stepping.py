@@ -58,6 +58,50 @@ def trailing_zeros(n: int) -> int:
     return (n & -n).bit_length() - 1
 
 
+def level_steps_of(fluid: FluidSolver, cfl: float, body_speed: float, level_of: np.ndarray) -> tuple:
+    """(each grid level's stable step [s], its fluid count): paper eq. 4 with the level's own h and
+    its own particles' largest speed and acceleration (the bodies' speed for every level); inf for
+    a level without water. Writes each fluid particle's level into `level_of`."""
+    g, s = fluid.grid, fluid.state
+    ext = lp.level_extremes(s.n_fluid, s.h, fluid.h_min, g.n_levels, s.vx, s.vy, fluid.rates.ax, fluid.rates.ay,
+                            level_of)
+    h = fluid.h_min * 2.0 ** np.arange(g.n_levels)
+    dt = cfl * h / (fluid.params.c0 + np.maximum(ext[:, 0], body_speed))
+    with np.errstate(divide="ignore"):
+        dt = np.minimum(dt, np.where(ext[:, 1] > 0.0, 0.25 * np.sqrt(h / ext[:, 1]), np.inf))
+    dt[ext[:, 2] == 0] = np.inf
+    if not np.isfinite(dt).any():
+        dt[:] = cfl * h / fluid.params.c0
+    return dt, ext[:, 2]
+
+
+def listed_particles(fluid: FluidSolver, bins: np.ndarray, dt: float, out: np.ndarray) -> np.ndarray:
+    """Which particles each bin's events list (`listed_bits`): those within 4 h_max (a pair's
+    support, and a listed dummy's own) and the cycle's travel of a particle of that bin, on blocks
+    of one coarsest support."""
+    s, g = fluid.state, fluid.grid
+    h_max = float(g.levels_f[-1, 1])
+    vmax, amax = fluid.extremes()[:2]
+    nf = s.n_fluid
+    wall_speed = float(np.sqrt((s.vx[nf:] ** 2 + s.vy[nf:] ** 2).max())) if s.n > nf else 0.0
+    travel = 2.0 * (dt * max(vmax, wall_speed) + 0.5 * dt * dt * amax)
+    block = 2.0 * h_max
+    dilate = int(np.ceil((4.0 * h_max + travel) / block + 1e-9))
+    lp.listed_bits(s.x, s.y, s.h, fluid.h_min, bins, g.x0, g.y0, block, dilate, out)
+    return out
+
+
+def place_solids(systems: Systems, t_n: float, tau: float, load_before: np.ndarray) -> None:
+    """The bodies and the elastic nodes where an event sees them: tau into the cycle, each body
+    predicted from its level n with the last cycle's load (as the PEC predictor)."""
+    for body, load in zip(systems.bodies, load_before):
+        body.motion.advance(t_n, 0.0, load)        # the present back to level n
+        body.motion.advance(t_n, tau, load)
+        body.place(systems.fluid.state)
+    for e in systems.elastic:
+        e.place(systems.fluid.state, ahead_s=tau)
+
+
 class LevelSteps(PredictEvaluateCorrect, Checkpointed):
     """The PEC step of each level at its own step; one `step` of the time loop is one cycle."""
 
@@ -67,31 +111,18 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
     def __init__(self, n_levels: int):
         self.level_steps = np.zeros(n_levels, np.int64)    # steps taken by each grid level's particles
         self.particle_updates = 0                           # fluid particle-steps, each at its own step
+        self.bins = np.zeros(n_levels, np.int64)           # of the cycle being prepared or taken
         self._counts = np.zeros(n_levels)
         self._level_of = np.zeros(0, np.int64)       # each fluid particle's level, taken with the bins
-        self._bits = np.zeros(0, np.int64)           # which events list each particle (`_listed`)
-        self.bins = np.zeros(n_levels, np.int64)           # of the cycle being prepared or taken
+        self._bits = np.zeros(0, np.int64)           # which events list each particle (`listed_particles`)
         self._sums = None
 
-    # -- the cycle and its bins --------------------------------------------------------------
     def stable_dt(self, fluid: FluidSolver, cfl: float, body_speed: float) -> float:
-        """The cycle's stable length 2^B dt_0, each level's step from paper eq. 4 with its own h and
-        its own particles' speed and acceleration (the bodies' speed for every level)."""
+        """The cycle's stable length 2^B dt_0 (`level_steps_of`, `level_bins`)."""
         fluid.extremes()               # the guard's: a non-finite rate is caught before the bins
-        g, s = fluid.grid, fluid.state
-        if self._level_of.size != s.n_fluid:
-            self._level_of = np.zeros(s.n_fluid, np.int64)
-        ext = lp.level_extremes(s.n_fluid, s.h, fluid.h_min, g.n_levels, s.vx, s.vy, fluid.rates.ax, fluid.rates.ay,
-                                self._level_of)
-        h = fluid.h_min * 2.0 ** np.arange(g.n_levels)
-        c = fluid.params.c0 + np.maximum(ext[:, 0], body_speed)
-        dt = cfl * h / c
-        with np.errstate(divide="ignore"):
-            dt = np.minimum(dt, np.where(ext[:, 1] > 0.0, 0.25 * np.sqrt(h / ext[:, 1]), np.inf))
-        dt[ext[:, 2] == 0] = np.inf
-        self._counts = ext[:, 2]
-        if not np.isfinite(dt).any():
-            dt[:] = cfl * h / fluid.params.c0
+        if self._level_of.size != fluid.state.n_fluid:
+            self._level_of = np.zeros(fluid.state.n_fluid, np.int64)
+        dt, self._counts = level_steps_of(fluid, cfl, body_speed, self._level_of)
         dt0, self.bins = level_bins(dt)
         return dt0 * 2 ** int(self.bins.max())
 
@@ -107,16 +138,23 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
             np.minimum(self.bins, top, out=self.bins)
         return remaining_s / n_fine * 2 ** top
 
-    # -- the cycle ---------------------------------------------------------------------------
     def _event_sums(self, fluid: FluidSolver) -> tuple:
         nf, r = fluid.state.n_fluid, fluid.rates
         if self._sums is None or self._sums[0].size != nf or self._sums[3].shape != r.group_accel.shape:
             self._sums = (np.zeros(nf), np.zeros(nf), np.zeros(nf), np.zeros_like(r.group_accel), np.zeros(nf),
                           np.zeros_like(r.dummy_force))
             self._group_sum = np.zeros_like(r.group_accel)
+        if self._bits.size != fluid.state.n:
+            self._bits = np.zeros(fluid.state.n, np.int64)
         for arr in (*self._sums, self._group_sum):
             arr[...] = 0.0
         return self._sums
+
+    def _finish(self, fluid: FluidSolver, t_half: int, dt0: float) -> None:
+        s, r, n, sums = fluid.state, fluid.rates, fluid.level_n.arrays, self._sums
+        lp.finish_steps(s.n_fluid, t_half, dt0, self._level_of, self.bins, fluid.params.gx, fluid.params.gy, s.h,
+                        s.mass, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho, r.kernel_sum,
+                        sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
 
     def step(self, systems: Systems, t_n: float, dt: float) -> int:
         """One cycle of length dt; returns the most solid substeps taken in it."""
@@ -129,24 +167,20 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         load_before = systems.body_loads(systems.forces()).copy()
         systems.save()
         sums = self._event_sums(fluid)
-        lv_of = self._level_of
-        bits = self._listed(fluid, dt)
-        for t_half in range(1, 2 << top):
+        bits = listed_particles(fluid, self.bins, dt, self._bits)
+        for t_half in range(1, 2 << top):       # half-units of dt0: steps end at even ones
             if t_half % 2 == 0:
-                lp.finish_steps(s.n_fluid, t_half, dt0, lv_of, self.bins, fluid.params.gx, fluid.params.gy, s.h,
-                                s.mass, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
-                                r.kernel_sum, sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
-            active = trailing_zeros(t_half)
-            tau = 0.5 * t_half * dt0
-            lp.predict_fluid(s.n_fluid, t_half, 0.5 * dt0, lv_of, self.bins, n["x"], n["y"], n["vx"], n["vy"],
-                             n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho, bits, active)
-            self._place_solids(systems, t_n, tau, load_before)
+                self._finish(fluid, t_half, dt0)
+            active = trailing_zeros(t_half)     # the bin whose midpoint this is
+            lp.predict_fluid(s.n_fluid, t_half, 0.5 * dt0, self._level_of, self.bins, n["x"], n["y"], n["vx"],
+                             n["vy"], n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho, bits, active)
+            place_solids(systems, t_n, 0.5 * t_half * dt0, load_before)
             weight = dt0 * (1 << active)
-            fluid.pressures_and_pair_rates(LevelEvent(self.bins, active, weight, sums, bits))
+            fluid.build_cell_list((bits, active))
+            fluid.pressures()
+            fluid.pair_rates(LevelEvent(self.bins, active, weight, sums))
             lp.add_scaled(self._group_sum, weight / dt, sums[3], bits, active)
-        lp.finish_steps(s.n_fluid, 2 << top, dt0, lv_of, self.bins, fluid.params.gx, fluid.params.gy, s.h, s.mass,
-                        n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho, r.kernel_sum,
-                        sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
+        self._finish(fluid, 2 << top, dt0)
         fluid.level_n.is_present = True
         fluid.moved()
         steps = (1 << top) >> np.minimum(self.bins, top)
@@ -154,42 +188,13 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         self.particle_updates += int(np.dot(steps, self._counts))
         return self._end_cycle(systems, t_n, dt, load_before)
 
-    def _listed(self, fluid: FluidSolver, dt: float) -> np.ndarray:
-        """Which particles each bin's events list (`listed_bits`): those within 4 h_max (a pair's
-        support, and a listed dummy's own) and the cycle's travel of a particle of that bin, on
-        blocks of one coarsest support."""
-        s, g = fluid.state, fluid.grid
-        if self._bits.size != s.n:
-            self._bits = np.zeros(s.n, np.int64)
-        h_max = float(g.levels_f[-1, 1])
-        vmax, amax = fluid.extremes()[:2]
-        nf = s.n_fluid
-        wall_speed = float(np.sqrt((s.vx[nf:] ** 2 + s.vy[nf:] ** 2).max())) if s.n > nf else 0.0
-        travel = 2.0 * (dt * max(vmax, wall_speed) + 0.5 * dt * dt * amax)
-        block = 2.0 * h_max
-        dilate = int(np.ceil((4.0 * h_max + travel) / block + 1e-9))
-        lp.listed_bits(s.x, s.y, s.h, fluid.h_min, self.bins, g.x0, g.y0, block, dilate, self._bits)
-        return self._bits
-
-    def _place_solids(self, systems: Systems, t_n: float, tau: float, load_before: np.ndarray) -> None:
-        """The bodies and the elastic nodes where the event sees them: tau into the cycle, each body
-        predicted from its level n with the last cycle's load (as the PEC predictor)."""
-        for body, load in zip(systems.bodies, load_before):
-            body.motion.advance(t_n, 0.0, load)        # the present back to level n
-            body.motion.advance(t_n, tau, load)
-            body.place(systems.fluid.state)
-        for e in systems.elastic:
-            e.place(systems.fluid.state, ahead_s=tau)
-
     def _end_cycle(self, systems: Systems, t_n: float, dt: float, load_before: np.ndarray) -> int:
         """The cycle's mean loads (its impulses over dt) into the rates' group accelerations and node
         forces; the bodies' PEC final stage and bookkeeping with them, the solids over the cycle."""
         fluid, r = systems.fluid, systems.fluid.rates
         np.copyto(r.group_accel, self._group_sum)
         np.multiply(self._sums[5], 1.0 / dt, out=r.dummy_force)
-        systems.rates_current = False
-        systems._forces = None
-        systems.loads_current = False
+        systems.loads_changed()
         forces = systems.forces()
         loads = systems.body_loads(forces) if systems.bodies else None
         systems.accept(dt, forces)

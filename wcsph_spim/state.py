@@ -51,6 +51,16 @@ class ParticleState(Checkpointed):
     def n_dummy(self) -> int:
         return self.x.size - self.n_fluid
 
+    def splice_fluid(self, fluid: dict[str, np.ndarray]) -> int:
+        """New fluid particles (`FLUID_FIELDS`, one length) in place of the present ones, the dummies
+        kept after them; returns the new fluid count."""
+        nf, new_nf = self.n_fluid, fluid["x"].size
+        for name in self.FLUID_FIELDS:
+            setattr(self, name, np.concatenate([fluid[name].astype(getattr(self, name).dtype), getattr(self, name)[nf:]]))
+        self.group = np.concatenate([np.full(new_nf, -1, self.group.dtype), self.group[nf:]])
+        self.n_fluid = new_nf
+        return new_nf
+
     def permute_fluid(self, order: np.ndarray) -> None:
         """Reorder the fluid particles (dummy particles keep their indices)."""
         nf = self.n_fluid

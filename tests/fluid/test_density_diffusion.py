@@ -27,9 +27,10 @@ def diffusion_rate(x, y, rho, mass, grid, hydrostatic=False, gy=0.0):
     zeros = np.zeros(n)
     drho = np.zeros(n)
     eq.fluid_rates(n, x, y, zeros, zeros, rho, zeros, mass, np.full(n, -1, np.int32), np.full(n, H), C0, RHO0,
-                   0.0, 0.1, hydrostatic, 0.0, gy, *grid.pair_args(), np.zeros(n), np.zeros(n), drho,
-                   np.zeros((n, 1, 2)), np.zeros(n), np.zeros((0, 2)), np.empty((x.size, 9)), np.empty((x.size, 4)), numba.get_num_threads(),
-                   np.zeros(grid.n_levels, np.int64), 0, 0.0)
+                   0.0, 0.1, hydrostatic, 0.0, gy, grid.pair_lists(),
+                   (np.zeros(n), np.zeros(n), drho, np.zeros((n, 1, 2)), np.zeros(n), np.zeros((0, 2))),
+                   (np.empty((x.size, 9)), np.empty((x.size, 4))), numba.get_num_threads(),
+                   (np.zeros(grid.n_levels, np.int64), 0, 0.0))
     return drho
 
 

@@ -97,9 +97,9 @@ def kernel_rates(s, p, n_threads=None):
     group_accel = np.zeros((nf, 2, 2))
     dummy_force = np.zeros((s["x"].size - nf, 2))
     eq.fluid_rates(nf, s["x"], s["y"], s["vx"], s["vy"], s["rho"], p, s["mass"], s["group"], s["h"],
-                   C0, RHO0, ALPHA, DELTA, True, GX, GY, *s["grid"].pair_args(), ax, ay, drho, group_accel, ks,
-                   dummy_force, np.empty((s["x"].size, 9)), np.empty((s["x"].size, 4)), n_threads,
-                   np.zeros(s["grid"].n_levels, np.int64), 0, 0.0)
+                   C0, RHO0, ALPHA, DELTA, True, GX, GY, s["grid"].pair_lists(),
+                   (ax, ay, drho, group_accel, ks, dummy_force), (np.empty((s["x"].size, 9)), np.empty((s["x"].size, 4))),
+                   n_threads, (np.zeros(s["grid"].n_levels, np.int64), 0, 0.0))
     return ax, ay, drho, ks, group_accel, dummy_force
 
 

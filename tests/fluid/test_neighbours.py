@@ -6,7 +6,7 @@ from wcsph_spim.fluid.neighbours import CELL, CellGrid, level_window
 
 
 @njit(cache=True)
-def count_pairs_within(x, y, radius, col_of, row_of, level_of, levels_i, levels_f, cell_start, sorted_index,
+def count_pairs_within(x, y, radius, col_of, row_of, levels_i, levels_f, cell_start, sorted_index,
                        out_i, out_j):
     """All ordered pairs (i, j), i != j, closer than `radius`, found through the cell lists the way the
     kernels walk them (level_window per level); with out_i.size == 0 only counts."""

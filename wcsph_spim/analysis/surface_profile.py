@@ -179,76 +179,85 @@ def surface_results(loaded, out_dir: Path) -> tuple[dict, list[dict]]:
         if not sampled:
             continue
         history = read_probe_csv(path)
-        t = history["time_s"]
         p = np.column_stack([history[c] for c in probe.profile_columns[: probe.windows]])
-        s, x, y = probe.window_centres_m()
-        peak, when = envelope(t, p)
-        width = filter_time_s(case, probe)
-        peak_f, when_f = envelope(t, running_mean(t, p, width))
-        _write_csv(out_dir / f"surface_{probe.name}_envelope.csv",
-                   ["s_m", "x_m", "y_m", "peak_pressure_Pa", "time_s", "peak_filtered_pressure_Pa", "time_filtered_s"],
-                   [s, x, y, peak, when, peak_f, when_f],
-                   f"surface_profile '{probe.name}': each window's largest load pressure over the run and its time "
-                   f"from first contact, raw and after a centred running mean over {width:.4g} s (filter_time_s); "
-                   f"s along the stretch from start_m, x, y in {'body' if probe.body else 'undeformed solid'} coordinates")
-        best = int(np.nanargmax(peak)) if np.isfinite(peak).any() else 0
-        best_f = int(np.nanargmax(peak_f)) if np.isfinite(peak_f).any() else 0
-        out = {"file": probe.file_name, "windows": probe.windows, "window_m": probe.length_m / probe.windows,
-               "measure": "load", "peak_pressure_Pa": float(peak[best]), "peak_s_m": float(s[best]),
-               "peak_x_m": float(x[best]), "peak_y_m": float(y[best]), "peak_time_s": float(when[best]),
-               "filter_time_s": width, "peak_filtered_pressure_Pa": float(peak_f[best_f]),
-               "peak_filtered_s_m": float(s[best_f]), "peak_filtered_time_s": float(when_f[best_f])}
-        interval = float(np.median(np.diff(t))) if t.size > 1 else 0.0
-        if interval and width < 2.0 * interval:
-            out["filter_note"] = (f"filter_time_s {width:.3g} s is shorter than two sample intervals ({interval:.3g} s): "
-                                  f"the filtered envelope is the raw one; sample more often (output.probe_interval_s)")
+        out = _envelope_result(case, probe, history["time_s"], p, out_dir)
         if probe.self_similar is not None:
-            ss = probe.self_similar
-            body = next(b for b in case.bodies if b.name == probe.body)
-            keel_y = min(v[1] for v in body.body_vertices())
-            inside = (t >= ss.window_s[0]) & (t <= ss.window_s[1]) & (history["keel_depth_m"] > 0.0)
-            speed = history["entry_speed_m_per_s"][inside]
-            similarity = {"window_s": list(ss.window_s), "samples": int(inside.sum())}
-            if inside.sum() > 0:
-                centres, cp, counts = self_similar_profile(p[inside], y - keel_y, history["keel_depth_m"][inside],
-                                                           speed, case.fluid.density_kg_per_m3, ss.bin_width)
-                fitted = smoothed(cp, ss.smoothing_bins)
-                _write_csv(out_dir / f"surface_{probe.name}_similarity.csv", ["z_over_Vt", "Cp", "Cp_fitted", "samples"],
-                           [centres, cp, fitted, counts], f"surface_profile '{probe.name}': mean self-similar profile "
-                           f"over {ss.window_s[0]:g}-{ss.window_s[1]:g} s from first contact; Cp = 2 p / (rho V^2), "
-                           f"z above the still water level over the keel depth V t (the keel at -1); Cp_fitted: "
-                           f"a local quadratic fit over {ss.smoothing_bins} bins, which the peak is read from")
-                cp_peak, z_peak = profile_peak(centres, fitted)
-                spread = float(np.ptp(speed) / np.mean(speed))
-                similarity.update(peak_cp=cp_peak, peak_z_over_Vt=z_peak, entry_speed_spread=spread)
-                r_centres, r_cp, r_counts, root = root_following_profile(
-                    p[inside], y - keel_y, history["keel_depth_m"][inside], speed, case.fluid.density_kg_per_m3,
-                    ss.bin_width)
-                r_fitted = smoothed(r_cp, ss.smoothing_bins)
-                _write_csv(out_dir / f"surface_{probe.name}_similarity_root.csv",
-                           ["z_over_Vt", "Cp", "Cp_fitted", "samples"], [r_centres, r_cp, r_fitted, r_counts],
-                           f"surface_profile '{probe.name}': the self-similar profile with each sample placed on its "
-                           f"own jet root (its largest Cp over 3 windows) before the mean; the mean root at z / (V t) "
-                           f"= {root:.4f}")
-                r_peak, r_z = profile_peak(r_centres, r_fitted)
-                similarity["root_following"] = {"peak_cp": r_peak, "peak_z_over_Vt": r_z, "mean_root_z_over_Vt": root,
-                                                "file": f"surface_{probe.name}_similarity_root.csv"}
-                if ss.reference_file is not None:
-                    ref_cp, ref_z = similarity_row(loaded.directory / ss.reference_file, _wedge_deadrise(case, probe))
-                    entry = {"column": f"surface {probe.name}: self-similar Cp peak", "reference": ss.reference_label,
-                             "file": Path(ss.reference_file).name, "window_s": list(ss.window_s),
-                             "peak_reference": ref_cp, "peak_simulated": cp_peak,
-                             "peak_relative_error": (cp_peak - ref_cp) / ref_cp,
-                             "height_reference": ref_z, "height_simulated": z_peak,
-                             "height_relative_error": (z_peak - ref_z) / ref_z}
-                    if spread > 0.01:
-                        entry["note"] = (f"the entry speed varied by {spread:.1%} over the window: the profile is "
-                                         f"self-similar only at constant speed")
-                    errors.append(entry)
-                    errors.append({**entry, "column": f"surface {probe.name}: root-following self-similar Cp peak",
-                                   "peak_simulated": r_peak, "peak_relative_error": (r_peak - ref_cp) / ref_cp,
-                                   "height_simulated": r_z, "height_relative_error": (r_z - ref_z) / ref_z})
-                    similarity["reference"] = {"label": ss.reference_label, "peak_cp": ref_cp, "peak_z_over_Vt": ref_z}
-            out["self_similar"] = similarity
+            out["self_similar"] = _similarity_result(loaded, probe, history, p, out_dir, errors)
         results[probe.name] = out
     return results, errors
+
+
+def _envelope_result(case, probe, t: np.ndarray, p: np.ndarray, out_dir: Path) -> dict:
+    """The design envelope of one probe, raw and filtered: written to its CSV, its peak returned."""
+    s, x, y = probe.window_centres_m()
+    peak, when = envelope(t, p)
+    width = filter_time_s(case, probe)
+    peak_f, when_f = envelope(t, running_mean(t, p, width))
+    _write_csv(out_dir / f"surface_{probe.name}_envelope.csv",
+               ["s_m", "x_m", "y_m", "peak_pressure_Pa", "time_s", "peak_filtered_pressure_Pa", "time_filtered_s"],
+               [s, x, y, peak, when, peak_f, when_f],
+               f"surface_profile '{probe.name}': each window's largest load pressure over the run and its time "
+               f"from first contact, raw and after a centred running mean over {width:.4g} s (filter_time_s); "
+               f"s along the stretch from start_m, x, y in {'body' if probe.body else 'undeformed solid'} coordinates")
+    best = int(np.nanargmax(peak)) if np.isfinite(peak).any() else 0
+    best_f = int(np.nanargmax(peak_f)) if np.isfinite(peak_f).any() else 0
+    out = {"file": probe.file_name, "windows": probe.windows, "window_m": probe.length_m / probe.windows,
+           "measure": "load", "peak_pressure_Pa": float(peak[best]), "peak_s_m": float(s[best]),
+           "peak_x_m": float(x[best]), "peak_y_m": float(y[best]), "peak_time_s": float(when[best]),
+           "filter_time_s": width, "peak_filtered_pressure_Pa": float(peak_f[best_f]),
+           "peak_filtered_s_m": float(s[best_f]), "peak_filtered_time_s": float(when_f[best_f])}
+    interval = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+    if interval and width < 2.0 * interval:
+        out["filter_note"] = (f"filter_time_s {width:.3g} s is shorter than two sample intervals ({interval:.3g} s): "
+                              f"the filtered envelope is the raw one; sample more often (output.probe_interval_s)")
+    return out
+
+
+def _similarity_result(loaded, probe, history: dict, p: np.ndarray, out_dir: Path, errors: list) -> dict:
+    """The mean self-similar profile of one probe, plain and root-following: written to their CSVs,
+    their peaks returned, and their errors against the similarity reference appended to `errors`."""
+    case, ss, t = loaded.case, probe.self_similar, history["time_s"]
+    _, _, y = probe.window_centres_m()
+    body = next(b for b in case.bodies if b.name == probe.body)
+    keel_y = min(v[1] for v in body.body_vertices())
+    inside = (t >= ss.window_s[0]) & (t <= ss.window_s[1]) & (history["keel_depth_m"] > 0.0)
+    speed = history["entry_speed_m_per_s"][inside]
+    similarity = {"window_s": list(ss.window_s), "samples": int(inside.sum())}
+    if inside.sum() == 0:
+        return similarity
+    depth, rho = history["keel_depth_m"][inside], case.fluid.density_kg_per_m3
+    centres, cp, counts = self_similar_profile(p[inside], y - keel_y, depth, speed, rho, ss.bin_width)
+    fitted = smoothed(cp, ss.smoothing_bins)
+    _write_csv(out_dir / f"surface_{probe.name}_similarity.csv", ["z_over_Vt", "Cp", "Cp_fitted", "samples"],
+               [centres, cp, fitted, counts], f"surface_profile '{probe.name}': mean self-similar profile "
+               f"over {ss.window_s[0]:g}-{ss.window_s[1]:g} s from first contact; Cp = 2 p / (rho V^2), "
+               f"z above the still water level over the keel depth V t (the keel at -1); Cp_fitted: "
+               f"a local quadratic fit over {ss.smoothing_bins} bins, which the peak is read from")
+    cp_peak, z_peak = profile_peak(centres, fitted)
+    spread = float(np.ptp(speed) / np.mean(speed))
+    similarity.update(peak_cp=cp_peak, peak_z_over_Vt=z_peak, entry_speed_spread=spread)
+    r_centres, r_cp, r_counts, root = root_following_profile(p[inside], y - keel_y, depth, speed, rho, ss.bin_width)
+    r_fitted = smoothed(r_cp, ss.smoothing_bins)
+    _write_csv(out_dir / f"surface_{probe.name}_similarity_root.csv",
+               ["z_over_Vt", "Cp", "Cp_fitted", "samples"], [r_centres, r_cp, r_fitted, r_counts],
+               f"surface_profile '{probe.name}': the self-similar profile with each sample placed on its "
+               f"own jet root (its largest Cp over 3 windows) before the mean; the mean root at z / (V t) "
+               f"= {root:.4f}")
+    r_peak, r_z = profile_peak(r_centres, r_fitted)
+    similarity["root_following"] = {"peak_cp": r_peak, "peak_z_over_Vt": r_z, "mean_root_z_over_Vt": root,
+                                    "file": f"surface_{probe.name}_similarity_root.csv"}
+    if ss.reference_file is not None:
+        ref_cp, ref_z = similarity_row(loaded.directory / ss.reference_file, _wedge_deadrise(case, probe))
+        entry = {"column": f"surface {probe.name}: self-similar Cp peak", "reference": ss.reference_label,
+                 "file": Path(ss.reference_file).name, "window_s": list(ss.window_s),
+                 "peak_reference": ref_cp, "peak_simulated": cp_peak, "peak_relative_error": (cp_peak - ref_cp) / ref_cp,
+                 "height_reference": ref_z, "height_simulated": z_peak, "height_relative_error": (z_peak - ref_z) / ref_z}
+        if spread > 0.01:
+            entry["note"] = (f"the entry speed varied by {spread:.1%} over the window: the profile is "
+                             f"self-similar only at constant speed")
+        errors.append(entry)
+        errors.append({**entry, "column": f"surface {probe.name}: root-following self-similar Cp peak",
+                       "peak_simulated": r_peak, "peak_relative_error": (r_peak - ref_cp) / ref_cp,
+                       "height_simulated": r_z, "height_relative_error": (r_z - ref_z) / ref_z})
+        similarity["reference"] = {"label": ss.reference_label, "peak_cp": ref_cp, "peak_z_over_Vt": ref_z}
+    return similarity

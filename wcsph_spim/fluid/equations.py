@@ -49,7 +49,7 @@ def fluid_pressure(n_fluid, rho, kernel_sum, c0, rho0, surface_threshold, p, fre
 
 @njit(cache=True, parallel=True)
 def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_ay,
-                   col_of, row_of, level_of, levels_i, levels_f, cell_start, sorted_index):
+                   col_of, row_of, levels_i, levels_f, cell_start, sorted_index):
     """Adami, Hu & Adams (2012) eq. 27: p_w = [sum_f p_f W + (g - a_w) . sum_f rho_f r_wf W] / sum_f W,
     and rho_w = rho0 + p_w / c0^2 from the inverse equation of state; W with the pair's coarser h."""
     n = x.size
@@ -91,12 +91,13 @@ def dummy_pressure(n_fluid, x, y, rho, p, h, c0, rho0, gx, gy, dummy_ax, dummy_a
 # meaning ("nnan" and "ninf" left out) so that the non-finite guard still sees a broken state
 @njit(cache=True, parallel=True, error_model="numpy", fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, delta,
-                hydrostatic_correction, gx, gy, col_of, row_of, level_of, levels_i, levels_f, cell_start,
-                sorted_index, first_row, strip_rows, n_strips, ax, ay, drho, group_accel, kernel_sum, dummy_force,
-                pack, acc, n_threads, level_bin, active_bin, weight):
-    """Rates of the fluid particles, each pair visited once. `pack` (n x 9) and `acc` (n x 4) are
-    scratch in cell order: the neighbours' data, and the sums (ax, ay, drho, kernel sum);
-    `n_threads` (numba.get_num_threads()) only deals the strips out, it changes no result.
+                hydrostatic_correction, gx, gy, lists, rates, scratch, n_threads, select):
+    """Rates of the fluid particles, each pair visited once. Bundles: `lists` the cell lists and the
+    row strips (`CellGrid.pair_lists`); `rates` what it writes, (ax, ay, drho, group_accel,
+    kernel_sum, dummy_force); `scratch` (pack, acc), (n x 9) and (n x 4) in cell order: the
+    neighbours' data, and the sums (ax, ay, drho, kernel sum); `select` (level_bin, active_bin,
+    weight), below. `n_threads` (numba.get_num_threads()) only deals the strips out, it changes no
+    result.
 
     Continuity (paper eq. 2) + delta-SPH (Molteni & Colagrossi 2009, with the hydrostatic
     correction of Fourtakas et al. 2019): D_a = delta h c0 sum_b psi_ab . grad_a W_ab V_b with
@@ -133,6 +134,10 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
     and dummy_force, without gravity and the kernel sum's self term (the stepper adds them once a
     particle's step), and group_accel holds this call's pairs alone.
     """
+    col_of, row_of, levels_i, levels_f, cell_start, sorted_index, first_row, strip_rows, n_strips = lists
+    ax, ay, drho, group_accel, kernel_sum, dummy_force = rates
+    pack, acc = scratch
+    level_bin, active_bin, weight = select
     n_groups = group_accel.shape[1]
     n_levels = levels_i.shape[0]
     hydrostatic = rho0 / (c0 * c0) if hydrostatic_correction else 0.0

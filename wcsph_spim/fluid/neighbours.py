@@ -251,11 +251,10 @@ class CellGrid:
 
     def args(self):
         """The lists as the positional arguments of the kernels that visit a particle's neighbours."""
-        return (self.col_of, self.row_of, self.level_of, self.levels_i, self.levels_f, self.cell_start,
-                self.sorted_index)
+        return (self.col_of, self.row_of, self.levels_i, self.levels_f, self.cell_start, self.sorted_index)
 
-    def pair_args(self):
-        """The same, and the strips, for `fluid_rates`."""
+    def pair_lists(self):
+        """The same and the strips, as the one bundle `fluid_rates` takes."""
         return self.args() + row_strips(self)
 
     def point_args(self):

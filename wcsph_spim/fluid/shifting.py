@@ -10,7 +10,7 @@ from .neighbours import level_window
 
 @njit(cache=True, parallel=True)
 def shifting_displacements(n_fluid, x, y, vx, vy, mass, rho, kernel_sum, h, dx0, strength, r_coeff, exponent,
-                           surface_threshold, interior, col_of, row_of, level_of, levels_i, levels_f, cell_start,
+                           surface_threshold, interior, col_of, row_of, levels_i, levels_f, cell_start,
                            sorted_index, out):
     """Particle shifting of delta-plus-SPH (Sun et al. 2017, eq. 13):
     dr_a = -strength (2h)^2 sum_b [1 + R (W_ab / W(dx0))^n] grad_a W_ab V_b, strength = CFL Ma,

@@ -44,15 +44,13 @@ class LevelN:
 @dataclass
 class LevelEvent:
     """One evaluation of the time steps by level (level_stepping.py): the bin of each grid level,
-    the bin whose pairs are visited, the weight [s] the sums are added with, where they go (ax, ay,
-    drho, group_accel, kernel_sum, dummy_force of `fluid_rates`), and which particles the cell list
-    holds."""
+    the bin whose pairs are visited, the weight [s] the sums are added with, and where they go (ax,
+    ay, drho, group_accel, kernel_sum, dummy_force of `fluid_rates`)."""
 
     level_bin: np.ndarray
     active_bin: int
     weight_s: float
     sums: tuple
-    listed_bits: np.ndarray     # per particle: bit b set if it is near a particle of bin b (listed then)
 
 
 class FluidSolver(Checkpointed):
@@ -94,11 +92,7 @@ class FluidSolver(Checkpointed):
         sums given, for the free-surface flags of the next). Returns the change in the fluid count:
         every dummy index moves by it."""
         s, nf = self.state, self.state.n_fluid
-        new_nf = fluid["x"].size
-        for name in ParticleState.FLUID_FIELDS:
-            setattr(s, name, np.concatenate([fluid[name].astype(getattr(s, name).dtype), getattr(s, name)[nf:]]))
-        s.group = np.concatenate([np.full(new_nf, -1, s.group.dtype), s.group[nf:]])
-        s.n_fluid = new_nf
+        new_nf = s.splice_fluid(fluid)
         self.rates = FluidRates.allocate(new_nf, self.n_groups, s.n - new_nf)
         self.rates.kernel_sum[:] = kernel_sum
         self.grid.resize(s.n)
@@ -112,7 +106,7 @@ class FluidSolver(Checkpointed):
         if outside:
             raise left_the_domain(self.state, self.grid, outside)
 
-    def _pressures(self) -> None:
+    def pressures(self) -> None:
         """Equation of state and free surface of the fluid, then the dummies' Adami pressure."""
         s, r, p = self.state, self.rates, self.params
         eq.fluid_pressure(s.n_fluid, s.rho, r.kernel_sum, p.c0, p.rho0, p.surface_threshold, s.p, r.free_surface)
@@ -122,7 +116,7 @@ class FluidSolver(Checkpointed):
     def evaluate(self) -> None:
         self.build_cell_list()
         for _ in range(1 if self._kernel_sum_ready else 2):   # first call: rates once for kernel sums
-            self._pressures()
+            self.pressures()
             self.pair_rates()
             self._kernel_sum_ready = True
         self.evaluations += 1
@@ -139,22 +133,14 @@ class FluidSolver(Checkpointed):
             out, select = event.sums, (event.level_bin, event.active_bin, event.weight_s)
         eq.fluid_rates(s.n_fluid, s.x, s.y, s.vx, s.vy, s.rho, s.p, s.mass, s.group, s.h,
                        p.c0, p.rho0, p.alpha, p.delta, p.hydrostatic_correction, p.gx, p.gy,
-                       *self.grid.pair_args(), *out, self._neighbour_pack, self._pair_sums, numba.get_num_threads(),
-                       *select)
-
-    def pressures_and_pair_rates(self, event: "LevelEvent") -> None:
-        """An event of the time steps by level: the cell list, the pressures and one bin's pairs of
-        the present (predicted) state."""
-        self.build_cell_list((event.listed_bits, event.active_bin))
-        self._pressures()
-        self.pair_rates(event)
-        self._extremes = None
+                       self.grid.pair_lists(), out, (self._neighbour_pack, self._pair_sums), numba.get_num_threads(),
+                       select)
 
     def refresh_pressures(self) -> None:
         """The cell list and the pressures of the present state, without the rates: what probes and
         the penetration checks read at a sample (the free-surface flags from the last kernel sums)."""
         self.build_cell_list()
-        self._pressures()
+        self.pressures()
         self._extremes = None
 
     def extremes(self) -> tuple[float, float, float, float, int]:
@@ -164,15 +150,6 @@ class FluidSolver(Checkpointed):
             self._extremes = passes.fluid_extremes(s.n_fluid, s.vx, s.vy, r.ax, r.ay, s.rho, self.params.rho0,
                                                    r.free_surface, *self._extremes_scratch)
         return self._extremes
-
-    def stable_dt(self, cfl: float, extra_speed: float = 0.0) -> float:
-        """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|), both with
-        the finest h (a bound of the minimum over particles)."""
-        vmax, amax, _, _, _ = self.extremes()
-        dt = cfl * self.h_min / (self.params.c0 + max(vmax, extra_speed))
-        if amax > 0.0:
-            dt = min(dt, 0.25 * np.sqrt(self.h_min / amax))
-        return dt
 
     def update_from_level_n(self, dt: float, final: bool = False) -> None:
         """phi = phi^n + dt F; `final`: the step's last update, whose result is the next level n."""
@@ -192,6 +169,16 @@ class FluidSolver(Checkpointed):
         sort_by_cell(self.state, self.rates, self.grid)
         self.level_n.is_present = False
         self._extremes = None
+
+
+def stable_dt(fluid: FluidSolver, cfl: float, extra_speed: float = 0.0) -> float:
+    """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|), both with
+    the finest h (a bound of the minimum over particles)."""
+    vmax, amax, _, _, _ = fluid.extremes()
+    dt = cfl * fluid.h_min / (fluid.params.c0 + max(vmax, extra_speed))
+    if amax > 0.0:
+        dt = min(dt, 0.25 * np.sqrt(fluid.h_min / amax))
+    return dt
 
 
 def sort_by_cell(s: ParticleState, r: FluidRates, g: CellGrid) -> None:

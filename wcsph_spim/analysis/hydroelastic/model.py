@@ -88,6 +88,63 @@ def default_step_s(ops: SymmetricWedge, speed_m_per_s: float) -> float:
     return min(0.2e-6 * 30.0 / speed_m_per_s, 0.3 / float(ops.modes.omega_rad_per_s[-1]))
 
 
+class _WagnerStage:
+    """The Wagner stage at constant downward speed V: the contact point (E19 / E33) and the rates
+    of the generalized coordinates and momenta (E17), with [c], [I + A], [B] frozen once the
+    plate is wet to its end (E39)."""
+
+    def __init__(self, ops: SymmetricWedge, speed_m_per_s: float, table: Tabulated, load_correction):
+        self.V, self.tab, self.load_correction = speed_m_per_s, table, load_correction
+        self.K = ops.modes.omega_rad_per_s ** 2
+        self.eye = np.eye(ops.modes.count)
+        self.kc, self.kt, self.tb = ops.wagner_c_factor, ops.wagner_t_factor, ops.tan_beta
+        self.frozen: tuple | None = None
+
+    def freeze(self, x_end: float) -> None:
+        A, B = self.tab.added_mass_and_coupling(x_end)
+        self.frozen = (x_end, self.eye + A, B)
+
+    def contact(self, t: float, a: np.ndarray, guess: float) -> tuple[float, float]:
+        """Newton on G(c) = kc c tan b + a.I(c) - kt V t (E19 / E33); returns c and G'/(kc tan b)."""
+        if self.frozen is not None:
+            return self.frozen[0], 1.0
+        if t <= 0.0:
+            return 0.0, 1.0
+        kc, tb = self.kc, self.tb
+        c = max(guess, 0.0)
+        for _ in range(60):
+            I, J = self.tab.wagner_integrals(c)
+            slope = kc * tb + a @ J
+            if slope <= 0.0:
+                raise WagnerBreakdown(f"G'(c) = {slope:.3g} <= 0 at t = {t:.6g} s, c = {c:.6g} m (E22)")
+            step = (kc * tb * c + a @ I - self.kt * self.V * t) / slope
+            c -= step
+            if abs(step) < 1e-13:
+                break
+        I, J = self.tab.wagner_integrals(c)
+        return c, (kc * tb + a @ J) / (kc * tb)
+
+    def rates(self, t: float, a: np.ndarray, Pi: np.ndarray, guess: float):
+        if self.frozen is not None:
+            return np.linalg.solve(self.frozen[1], Pi + self.V * self.frozen[2]), -self.K * a, self.frozen[0], 1.0
+        c, margin = self.contact(t, a, guess)
+        A, B = self.tab.added_mass_and_coupling(c)
+        adot = np.linalg.solve(self.eye + A, Pi + self.V * B)                        # E17
+        if self.load_correction is None or c <= 0.0:
+            return adot, -self.K * a, c, margin
+        return adot, -self.K * a - self.load_correction(t, c, a, adot), c, margin
+
+    def rk4(self, t: float, a: np.ndarray, Pi: np.ndarray, c: float, dt: float):
+        """One classical Runge-Kutta step: (a, Pi, c, margin) at t + dt."""
+        k1a, k1p, c1, _ = self.rates(t, a, Pi, c)
+        k2a, k2p, c2, _ = self.rates(t + 0.5 * dt, a + 0.5 * dt * k1a, Pi + 0.5 * dt * k1p, c1)
+        k3a, k3p, c3, _ = self.rates(t + 0.5 * dt, a + 0.5 * dt * k2a, Pi + 0.5 * dt * k2p, c2)
+        k4a, k4p, c4, _ = self.rates(t + dt, a + dt * k3a, Pi + dt * k3p, c3)
+        a_new = a + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a)
+        P_new = Pi + dt / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p)
+        return (a_new, P_new, *self.contact(t + dt, a_new, c4))
+
+
 def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = None, dt_s: float | None = None,
           output_interval_s: float | None = None, after_wetting: str = "stop", table: Tabulated | None = None,
           load_correction=None) -> Solution:
@@ -104,44 +161,9 @@ def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = 
     V = speed_m_per_s
     dt = dt_s if dt_s is not None else default_step_s(ops, V)
     every = max(1, int(round((output_interval_s or dt) / dt)))
-    tab = table if table is not None else Tabulated(ops)
-    n = ops.modes.count
-    K = ops.modes.omega_rad_per_s ** 2
-    eye = np.eye(n)
-    kc, kt, tb = ops.wagner_c_factor, ops.wagner_t_factor, ops.tan_beta
+    stage = _WagnerStage(ops, V, table if table is not None else Tabulated(ops), load_correction)
     x_end = ops.x_end_m
-    frozen_c: list[float] = []            # [c], [I + A], [B] once wet to the end (E39)
-    frozen_M: list[np.ndarray] = []
-    frozen_B: list[np.ndarray] = []
-
-    def contact(t: float, a: np.ndarray, guess: float) -> tuple[float, float]:
-        """Newton on G(c) = kc c tan b + a.I(c) - kt V t (E19 / E33); returns c and G'/(kc tan b)."""
-        if t <= 0.0:
-            return 0.0, 1.0
-        c = max(guess, 0.0)
-        for _ in range(60):
-            I, J = tab.wagner_integrals(c)
-            slope = kc * tb + a @ J
-            if slope <= 0.0:
-                raise WagnerBreakdown(f"G'(c) = {slope:.3g} <= 0 at t = {t:.6g} s, c = {c:.6g} m (E22)")
-            step = (kc * tb * c + a @ I - kt * V * t) / slope
-            c -= step
-            if abs(step) < 1e-13:
-                break
-        I, J = tab.wagner_integrals(c)
-        return c, (kc * tb + a @ J) / (kc * tb)
-
-    def rates(t: float, a: np.ndarray, Pi: np.ndarray, guess: float):
-        if frozen_c:
-            return np.linalg.solve(frozen_M[0], Pi + V * frozen_B[0]), -K * a, frozen_c[0], 1.0
-        c, margin = contact(t, a, guess)
-        A, B = tab.added_mass_and_coupling(c)
-        adot = np.linalg.solve(eye + A, Pi + V * B)                        # E17
-        if load_correction is None or c <= 0.0:
-            return adot, -K * a, c, margin
-        return adot, -K * a - load_correction(t, c, a, adot), c, margin
-
-    t, a, Pi, c = 0.0, np.zeros(n), np.zeros(n), 0.0
+    t, a, Pi, c = 0.0, np.zeros(ops.modes.count), np.zeros(ops.modes.count), 0.0
     rows_t, rows_c, rows_a, rows_P, rows_f = [0.0], [0.0], [a.copy()], [Pi.copy()], [False]
     reason, min_margin, wet_time = None, 1.0, None
     step = 0
@@ -150,27 +172,18 @@ def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = 
             reason = f"end time {end_time_s:g} s"
             break
         try:
-            k1a, k1p, c1, _ = rates(t, a, Pi, c)
-            k2a, k2p, c2, _ = rates(t + 0.5 * dt, a + 0.5 * dt * k1a, Pi + 0.5 * dt * k1p, c1)
-            k3a, k3p, c3, _ = rates(t + 0.5 * dt, a + 0.5 * dt * k2a, Pi + 0.5 * dt * k2p, c2)
-            k4a, k4p, c4, _ = rates(t + dt, a + dt * k3a, Pi + dt * k3p, c3)
-            a_new = a + dt / 6.0 * (k1a + 2.0 * k2a + 2.0 * k3a + k4a)
-            P_new = Pi + dt / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p)
-            c_new, margin = (frozen_c[0], 1.0) if frozen_c else contact(t + dt, a_new, c4)
+            a_new, P_new, c_new, margin = stage.rk4(t, a, Pi, c, dt)
         except WagnerBreakdown as exc:
             reason = f"Wagner stage breaks down: {exc}"
             break
-        if not frozen_c and c_new >= x_end:
+        if stage.frozen is None and c_new >= x_end:
             wet_time = t + dt * (x_end - c) / (c_new - c)
             if after_wetting == "stop":
                 reason = f"contact point reached the end of the plate (x = {x_end:.6g} m) at {wet_time:.6g} s"
                 break
-            A, B = tab.added_mass_and_coupling(x_end)
-            frozen_c.append(x_end)
-            frozen_M.append(eye + A)
-            frozen_B.append(B)
+            stage.freeze(x_end)
             c_new = x_end
-        if not frozen_c and c_new < c:
+        if stage.frozen is None and c_new < c:
             reason = f"contact point recedes at t = {t + dt:.6g} s (c' < 0, E22)"
             break
         min_margin = min(min_margin, margin)
@@ -181,7 +194,7 @@ def solve(ops: SymmetricWedge, speed_m_per_s: float, end_time_s: float | None = 
             rows_c.append(c)
             rows_a.append(a.copy())
             rows_P.append(Pi.copy())
-            rows_f.append(bool(frozen_c))
+            rows_f.append(stage.frozen is not None)
     return Solution(ops=ops, speed_m_per_s=V, t_s=np.array(rows_t), c_m=np.array(rows_c), a=np.array(rows_a),
                     momentum=np.array(rows_P), frozen=np.array(rows_f), dt_s=dt, stop_time_s=t,
                     stop_reason=reason, min_margin=min_margin, wetting_time_s=wet_time)
