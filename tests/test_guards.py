@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from tests.conftest import CASES
+from wcsph_spim import integrators
 from wcsph_spim.case.loader import load_case
 from wcsph_spim.fluid.solver import FluidSolver
 from wcsph_spim.runner import run_case
@@ -66,14 +67,14 @@ def test_wall_penetration_stops_the_run_at_the_next_sample(tmp_path, monkeypatch
 
 
 def test_collapsing_time_step_stops_the_run(tmp_path, monkeypatch):
-    original = FluidSolver.stable_dt
+    original = integrators.stable_dt
     calls = {"n": 0}
 
-    def stable_dt(self, cfl, extra_speed=0.0):      # e.g. a particle at 1e14 m/s: CFL h / (c0 + v)
+    def stable_dt(fluid, cfl, extra_speed=0.0):     # e.g. a particle at 1e14 m/s: CFL h / (c0 + v)
         calls["n"] += 1
-        return 1e-13 if calls["n"] > 5 else original(self, cfl, extra_speed)
+        return 1e-13 if calls["n"] > 5 else original(fluid, cfl, extra_speed)
 
-    monkeypatch.setattr(FluidSolver, "stable_dt", stable_dt)
+    monkeypatch.setattr(integrators, "stable_dt", stable_dt)
     result = run_case(load_case(CASES / "hydrostatic_tank.yaml", TANK), tmp_path / "run")
     assert_stopped(result, "dt_collapse", ("floor",))
 

@@ -160,6 +160,12 @@ def fluid_rates(n_fluid, x, y, vx, vy, rho, p, mass, group, h, c0, rho0, alpha, 
         acc[k, 1] = 0.0
         acc[k, 2] = 0.0
         acc[k, 3] = NORM_2D / (h[b] * h[b]) * pack[k, 6] if weight == 0.0 else 0.0   # the kernel sum's self term
+    for a in prange(n_fluid if weight == 0.0 else 0):          # an event's: only its listed particles
+        for g in range(n_groups):
+            group_accel[a, g, 0] = 0.0
+            group_accel[a, g, 1] = 0.0
+    for k in prange(n_listed if weight > 0.0 else 0):
+        b = sorted_index[k]
         if b < n_fluid:
             for g in range(n_groups):
                 group_accel[b, g, 0] = 0.0
