@@ -116,6 +116,7 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         self._level_of = np.zeros(0, np.int64)       # each fluid particle's level, taken with the bins
         self._bits = np.zeros(0, np.int64)           # which events list each particle (`listed_particles`)
         self._sums = None
+        self._level_starts = None                    # where each level's fluid starts, if grouped by level
 
     def stable_dt(self, fluid: FluidSolver, cfl: float, body_speed: float) -> float:
         """The cycle's stable length 2^B dt_0 (`level_steps_of`, `level_bins`)."""
@@ -151,10 +152,16 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         return self._sums
 
     def _finish(self, fluid: FluidSolver, t_half: int, dt0: float) -> None:
+        """The steps that end at t_half: level by level where the fluid is grouped by level (as
+        the cell-order sort leaves it), else one pass that tests each particle."""
         s, r, n, sums = fluid.state, fluid.rates, fluid.level_n.arrays, self._sums
-        lp.finish_steps(s.n_fluid, t_half, dt0, self._level_of, self.bins, fluid.params.gx, fluid.params.gy, s.h,
-                        s.mass, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho, r.kernel_sum,
-                        sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
+        ranges = [(0, s.n_fluid)] if self._level_starts is None else \
+            [(self._level_starts[lv], self._level_starts[lv + 1]) for lv in range(self.bins.size)
+             if t_half % (2 << int(self.bins[lv])) == 0 and self._level_starts[lv + 1] > self._level_starts[lv]]
+        for first, stop in ranges:
+            lp.finish_steps(first, stop, t_half, dt0, self._level_of, self.bins, fluid.params.gx, fluid.params.gy,
+                            s.h, s.mass, n["x"], n["y"], n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho,
+                            r.kernel_sum, sums[0], sums[1], sums[2], sums[4], s.x, s.y, s.vx, s.vy, s.rho)
 
     def step(self, systems: Systems, t_n: float, dt: float) -> int:
         """One cycle of length dt; returns the most solid substeps taken in it."""
@@ -168,18 +175,23 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         systems.save()
         sums = self._event_sums(fluid)
         bits = listed_particles(fluid, self.bins, dt, self._bits)
+        listed = [np.flatnonzero((bits >> b) & 1) for b in range(top + 1)]     # ascending: fluid first
+        listed_fluid = [idx[: np.searchsorted(idx, s.n_fluid)] for idx in listed]
+        lv = self._level_of
+        grouped = lv.size == 0 or bool(np.all(lv[1:] >= lv[:-1]))
+        self._level_starts = np.searchsorted(lv, np.arange(self.bins.size + 1)) if grouped else None
         for t_half in range(1, 2 << top):       # half-units of dt0: steps end at even ones
             if t_half % 2 == 0:
                 self._finish(fluid, t_half, dt0)
             active = trailing_zeros(t_half)     # the bin whose midpoint this is
-            lp.predict_fluid(s.n_fluid, t_half, 0.5 * dt0, self._level_of, self.bins, n["x"], n["y"], n["vx"],
-                             n["vy"], n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho, bits, active)
+            lp.predict_fluid(listed_fluid[active], t_half, 0.5 * dt0, self._level_of, self.bins, n["x"], n["y"],
+                             n["vx"], n["vy"], n["rho"], r.ax, r.ay, r.drho, s.x, s.y, s.vx, s.vy, s.rho)
             place_solids(systems, t_n, 0.5 * t_half * dt0, load_before)
             weight = dt0 * (1 << active)
-            fluid.build_cell_list((bits, active))
+            fluid.build_cell_list(listed[active])
             fluid.pressures()
             fluid.pair_rates(LevelEvent(self.bins, active, weight, sums))
-            lp.add_scaled(self._group_sum, weight / dt, sums[3], bits, active)
+            lp.add_scaled(self._group_sum, weight / dt, sums[3], listed_fluid[active])
         self._finish(fluid, 2 << top, dt0)
         fluid.level_n.is_present = True
         fluid.moved()

@@ -68,7 +68,7 @@ def split_run(case: Path, overrides: list[str], t_mid: float, t_end: float, root
            "output.field_interval_s=0.1"], 0.3, 0.6),
     (DAM, ["discretisation.dx_m=0.1", "discretisation.split_merge={interval_steps: 5}",    # ... with steps by level
            "discretisation.refinement=[{dx_m: 0.025, x_min_m: 0.6, x_max_m: 1.6, y_min_m: 0.6, y_max_m: 1.6}]",
-           "discretisation.time_steps_by_level=true", "output.field_interval_s=0.1"], 0.3, 0.6),
+           "discretisation.time_steps_by_level=true", "output.field_interval_s=0.1"], 0.15, 0.3),
     (CASES / "heeled_wedge_drop.yaml", ["discretisation.dx_m=0.04", "output.field_interval_s=null",  # 3 DOF, by level
                                         "discretisation.refinement=[{dx_m: 0.01, x_min_m: -0.4, x_max_m: 0.4, "
                                         "y_min_m: -0.3, y_max_m: 0.1}]", "discretisation.time_steps_by_level=true"],

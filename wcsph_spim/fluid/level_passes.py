@@ -12,15 +12,13 @@ from .kernel import NORM_2D
 
 
 @njit(cache=True, parallel=True)
-def predict_fluid(n_fluid, t_half, half_dt, level_of, level_bin, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho,
-                  x, y, vx, vy, rho, listed_bits, select_bit):
-    """Each particle the event lists (`select_bit` of `listed_bits`) at the event time, tau into its
-    own step, from its level n with the rates of its last step (the predictor of NUMERICS.md
-    section 1, "Integration", at any tau): r = r^n + tau (v^n + tau a / 2), v = v^n + tau a,
-    rho = rho^n + tau drho/dt."""
-    for i in prange(n_fluid):
-        if (listed_bits[i] >> select_bit) & 1 == 0:
-            continue
+def predict_fluid(listed_fluid, t_half, half_dt, level_of, level_bin, x_n, y_n, vx_n, vy_n, rho_n, ax, ay, drho,
+                  x, y, vx, vy, rho):
+    """Each fluid particle the event lists at the event time, tau into its own step, from its level
+    n with the rates of its last step (the predictor of NUMERICS.md section 1, "Integration", at
+    any tau): r = r^n + tau (v^n + tau a / 2), v = v^n + tau a, rho = rho^n + tau drho/dt."""
+    for j in prange(listed_fluid.size):
+        i = listed_fluid[j]
         period = 2 << level_bin[level_of[i]]
         tau = (t_half % period) * half_dt
         x[i] = x_n[i] + tau * (vx_n[i] + 0.5 * tau * ax[i])
@@ -31,14 +29,15 @@ def predict_fluid(n_fluid, t_half, half_dt, level_of, level_bin, x_n, y_n, vx_n,
 
 
 @njit(cache=True, parallel=True)
-def finish_steps(n_fluid, t_half, dt0, level_of, level_bin, gx, gy, h, mass, x_n, y_n, vx_n, vy_n, rho_n,
+def finish_steps(first, stop, t_half, dt0, level_of, level_bin, gx, gy, h, mass, x_n, y_n, vx_n, vy_n, rho_n,
                  ax, ay, drho, kernel_sum, sum_ax, sum_ay, sum_drho, sum_kernel, x, y, vx, vy, rho):
     """The particles whose step ends at `t_half`: phi^{n+1} from the sums of their step's events
     (each pair's impulse at the events of its finer-stepped end), as the PEC final update
     (NUMERICS.md section 1): r^{n+1} = r^n + dt (v^n + dt a^- / 2), v^{n+1} = v^n + sum dt_e a_e + dt g,
     rho^{n+1} = rho^n + sum dt_e D_e; their rates for the next step's predictor become the step's
-    means (gravity and the kernel sum's self term added once); the sums restart from zero."""
-    for i in prange(n_fluid):
+    means (gravity and the kernel sum's self term added once); the sums restart from zero. Over
+    the fluid particles first .. stop-1 (one level's, when the fluid is grouped by level)."""
+    for i in prange(first, stop):
         b = level_bin[level_of[i]]
         if t_half % (2 << b) != 0:
             continue
@@ -65,12 +64,11 @@ def finish_steps(n_fluid, t_half, dt0, level_of, level_bin, gx, gy, h, mass, x_n
 
 
 @njit(cache=True, parallel=True)
-def add_scaled(out, weight, src, listed_bits, select_bit):
-    """out += weight src for (n, groups, 2) arrays over the listed particles, in parallel (the groups'
-    accelerations of an event)."""
-    for i in prange(src.shape[0]):
-        if (listed_bits[i] >> select_bit) & 1 == 0:
-            continue
+def add_scaled(out, weight, src, listed_fluid):
+    """out += weight src for (n, groups, 2) arrays over the listed fluid particles, in parallel (the
+    groups' accelerations of an event)."""
+    for j in prange(listed_fluid.size):
+        i = listed_fluid[j]
         for g in range(src.shape[1]):
             out[i, g, 0] += weight * src[i, g, 0]
             out[i, g, 1] += weight * src[i, g, 1]

@@ -36,6 +36,7 @@ from numba import njit, prange
 CX_LO, CY_LO, NWX, NWY, BASE = range(5)
 # levels_f columns: the level's cell size and its particles' largest h [m]
 CELL, H_LEVEL = range(2)
+NO_LIST = np.zeros(0, np.int64)       # `CellGrid.build` without a list: every particle
 
 
 @njit(cache=True, inline="always")
@@ -67,16 +68,21 @@ def lattice_cell(px, py, x0, y0, inv_cell):
 
 
 @njit(cache=True, parallel=True)
-def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of, level_of, bounds, listed_bits,
-           select_bit):
+def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of, level_of, bounds, listed, use_list):
     """Each particle's finest-lattice column and row and its level (h = h_min 2^level, to 1e-9);
     `bounds[l]` = (first column, last column, first row, last row) of level l's particles on that
     level's lattice. Returns (particles outside the grid or non-finite, particles whose h is not a
-    level's). `select_bit` >= 0 lists only the particles with that bit of `listed_bits` set (an
-    event of the time steps by level: the rest are left out of the cells, as if absent)."""
+    level's). `use_list`: only the particles `listed` (ascending; an event of the time steps by
+    level), the rest left out of the cells as if absent."""
     outside = 0
     off_level = 0
-    for i in prange(x.size):
+    n_visit = listed.size if use_list else x.size
+    if use_list:
+        for i in prange(x.size):
+            col_of[i] = -1
+            row_of[i] = -1
+    for j in prange(n_visit):
+        i = listed[j] if use_list else np.int64(j)
         lv = 0
         level_h = h_min
         while lv < n_levels - 1 and h[i] > 1.5 * level_h:      # no log2: a few comparisons
@@ -85,10 +91,6 @@ def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of,
         if abs(h[i] - level_h) > 1e-9 * level_h:
             off_level += 1
         level_of[i] = lv
-        if select_bit >= 0 and (listed_bits[i] >> select_bit) & 1 == 0:
-            col_of[i] = -1
-            row_of[i] = -1
-            continue
         cx = int(np.floor((x[i] - x0) * inv_cell)) if np.isfinite(x[i]) else -1
         cy = int(np.floor((y[i] - y0) * inv_cell)) if np.isfinite(y[i]) else -1
         if cx < 0 or cy < 0 or cx >= ncx or cy >= ncy:
@@ -100,7 +102,8 @@ def locate(x, y, h, x0, y0, inv_cell, ncx, ncy, h_min, n_levels, col_of, row_of,
             row_of[i] = cy
     for lv in range(n_levels):                  # parallel min / max reductions, level by level
         x_lo, x_hi, y_lo, y_hi = ncx, -1, ncy, -1
-        for i in prange(x.size):
+        for j in prange(n_visit):
+            i = listed[j] if use_list else np.int64(j)
             if level_of[i] == lv and col_of[i] >= 0:
                 x_lo = min(x_lo, col_of[i] >> lv)
                 x_hi = max(x_hi, col_of[i] >> lv)
@@ -126,14 +129,16 @@ def _cell_indices(col_of, row_of, level_of, levels_i, cell_of):
 
 
 @njit(cache=True)
-def sort_into_cells(col_of, row_of, level_of, levels_i, n_cells, cell_of, cell_start, cell_fill, sorted_index):
-    """Counting sort of the particles into the levels' windows (stable: a cell lists its particles in
-    index order); `cell_of` the concatenated cell index (-1 outside the grid)."""
-    n = col_of.size
+def sort_into_cells(col_of, row_of, level_of, levels_i, n_cells, cell_of, cell_start, cell_fill, sorted_index,
+                    listed, use_list):
+    """Counting sort of the particles (or, `use_list`, those `listed`, ascending) into the levels'
+    windows (stable: a cell lists its particles in index order); `cell_of` the concatenated cell
+    index (-1 outside the grid or not listed)."""
+    n = listed.size if use_list else col_of.size
     _cell_indices(col_of, row_of, level_of, levels_i, cell_of)
     cell_start[: n_cells + 1] = 0
-    for i in range(n):
-        c = cell_of[i]
+    for j in range(n):
+        c = cell_of[listed[j] if use_list else np.int64(j)]
         if c >= 0:
             cell_start[c + 1] += 1
     running = 0
@@ -141,7 +146,8 @@ def sort_into_cells(col_of, row_of, level_of, levels_i, n_cells, cell_of, cell_s
         running += cell_start[c]
         cell_start[c] = running
     cell_fill[:n_cells] = cell_start[:n_cells]
-    for i in range(n):
+    for j in range(n):
+        i = listed[j] if use_list else np.int64(j)
         c = cell_of[i]
         if c >= 0:
             sorted_index[cell_fill[c]] = i
@@ -218,18 +224,17 @@ class CellGrid:
     def y_max(self) -> float:
         return self.y0 + self.ncy * self.cell_size
 
-    def build(self, x: np.ndarray, y: np.ndarray, h: np.ndarray | None = None,
-              listed: tuple[np.ndarray, int] = (np.zeros(0, np.int64), -1)) -> int:
+    def build(self, x: np.ndarray, y: np.ndarray, h: np.ndarray | None = None, listed: np.ndarray | None = None) -> int:
         """Sort particles into their levels' cells; returns the number outside the grid. Without `h`
-        every particle has the finest level's. `listed` (bits, bit): only the particles with that
-        bit set (see `locate`); by default all."""
+        every particle has the finest level's; with `listed` (ascending indices) only those."""
+        use = (listed, True) if listed is not None else (NO_LIST, False)
         if h is None:
             h = np.full(x.size, self.h_min)
         if self.col_of.size != x.size:
             self.resize(x.size)
         outside, off_level = locate(x, y, h, self.x0, self.y0, 1.0 / self.cell_size, self.ncx, self.ncy,
                                     self.h_min, self.n_levels, self.col_of, self.row_of, self.level_of, self.bounds,
-                                    *listed)
+                                    *use)
         if off_level:
             bad = h[np.abs(h / (self.h_min * 2.0 ** np.round(np.log2(h / self.h_min))) - 1.0) > 1e-9]
             raise ValueError(f"CellGrid.build: {off_level} particle(s) with h not h_min 2^l "
@@ -246,7 +251,7 @@ class CellGrid:
             self.cell_start = np.zeros(int(1.25 * base) + 1, np.int64)
             self.cell_fill = np.zeros(int(1.25 * base) + 1, np.int64)
         sort_into_cells(self.col_of, self.row_of, self.level_of, self.levels_i, base, self.cell_of,
-                        self.cell_start, self.cell_fill, self.sorted_index)
+                        self.cell_start, self.cell_fill, self.sorted_index, *use)
         return outside
 
     def args(self):

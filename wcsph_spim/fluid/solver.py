@@ -99,10 +99,10 @@ class FluidSolver(Checkpointed):
         self._allocate_scratch()
         return new_nf - nf
 
-    def build_cell_list(self, listed: tuple[np.ndarray, int] | None = None) -> None:
-        """All particles, or (`listed`: bits and bit) those of an event of the steps by level."""
+    def build_cell_list(self, listed: np.ndarray | None = None) -> None:
+        """All particles, or (`listed`, ascending indices) those of an event of the steps by level."""
         s = self.state
-        outside = self.grid.build(s.x, s.y, s.h) if listed is None else self.grid.build(s.x, s.y, s.h, listed)
+        outside = self.grid.build(s.x, s.y, s.h, listed)
         if outside:
             raise left_the_domain(self.state, self.grid, outside)
 
