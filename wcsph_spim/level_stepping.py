@@ -91,6 +91,16 @@ def listed_particles(fluid: FluidSolver, bins: np.ndarray, dt: float, out: np.nd
     return out
 
 
+def event_lists(bits: np.ndarray, top: int, n_fluid: int, level_of: np.ndarray, n_levels: int) -> tuple:
+    """Each bin's listed particles (ascending, so the fluid first) and listed fluid, and where each
+    level's fluid starts when the fluid is grouped by level (as the cell-order sort leaves it; else
+    None)."""
+    listed = [np.flatnonzero((bits >> b) & 1) for b in range(top + 1)]
+    listed_fluid = [idx[: np.searchsorted(idx, n_fluid)] for idx in listed]
+    grouped = level_of.size == 0 or bool(np.all(level_of[1:] >= level_of[:-1]))
+    return listed, listed_fluid, np.searchsorted(level_of, np.arange(n_levels + 1)) if grouped else None
+
+
 def place_solids(systems: Systems, t_n: float, tau: float, load_before: np.ndarray) -> None:
     """The bodies and the elastic nodes where an event sees them: tau into the cycle, each body
     predicted from its level n with the last cycle's load (as the PEC predictor)."""
@@ -175,11 +185,7 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         systems.save()
         sums = self._event_sums(fluid)
         bits = listed_particles(fluid, self.bins, dt, self._bits)
-        listed = [np.flatnonzero((bits >> b) & 1) for b in range(top + 1)]     # ascending: fluid first
-        listed_fluid = [idx[: np.searchsorted(idx, s.n_fluid)] for idx in listed]
-        lv = self._level_of
-        grouped = lv.size == 0 or bool(np.all(lv[1:] >= lv[:-1]))
-        self._level_starts = np.searchsorted(lv, np.arange(self.bins.size + 1)) if grouped else None
+        listed, listed_fluid, self._level_starts = event_lists(bits, top, s.n_fluid, self._level_of, self.bins.size)
         for t_half in range(1, 2 << top):       # half-units of dt0: steps end at even ones
             if t_half % 2 == 0:
                 self._finish(fluid, t_half, dt0)
