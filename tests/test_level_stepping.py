@@ -82,3 +82,13 @@ def test_time_steps_by_level_are_refused_without_boxes_or_with_a_fixed_step():
     with pytest.raises(CaseError, match="time.fixed_dt_s must be null"):
         load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.02", BOXES, "discretisation.time_steps_by_level=true",
                                               "time.fixed_dt_s=1e-5"])
+
+
+def test_time_steps_by_level_are_refused_with_a_solid_coupled_to_the_water():
+    # the solid would take the whole cycle as its coupling step: unstable at twice the fluid's step
+    # (case 3 at dx 0.04, a 0.02 box, nodes 0.02: density_deviation at 0.57 ms; one step completes)
+    with pytest.raises(CaseError, match="not available with a solid coupled to the water"):
+        load_case(CASES / "scolan_wedge.yaml", [
+            "discretisation.dx_m=0.04", "solids.0.mesh.node_spacing_m=0.02",
+            "discretisation.refinement=[{dx_m: 0.02, x_min_m: -0.7, x_max_m: 0.7, y_min_m: -0.3, y_max_m: 0.3}]",
+            "discretisation.time_steps_by_level=true"])
