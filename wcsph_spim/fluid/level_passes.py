@@ -100,6 +100,18 @@ def level_extremes(n_fluid, h, h_min, n_levels, vx, vy, ax, ay, level_of):
     return out
 
 
+@njit(cache=True)
+def _or_along_rows(src, dst, dilate):
+    """dst[r, c] = the OR of src[r, c - dilate .. c + dilate] (clipped to the row)."""
+    n_rows, n_cols = src.shape
+    for r in range(n_rows):
+        for c in range(n_cols):
+            acc = 0
+            for cc in range(max(c - dilate, 0), min(c + dilate + 1, n_cols)):
+                acc |= src[r, cc]
+            dst[r, c] = acc
+
+
 @njit(cache=True, parallel=True)
 def listed_bits(x, y, h, h_min, level_bin, x0, y0, block, dilate, out):
     """out[i]: bit b set where particle i (fluid or dummy) lies within `dilate` blocks of square
@@ -118,17 +130,7 @@ def listed_bits(x, y, h, h_min, level_bin, x0, y0, block, dilate, out):
     for i in range(n):
         cells[row[i], col[i]] |= bit[i]
     wide = np.zeros((ncy, ncx), np.int64)                # the OR over the window, along x then y
-    for r in range(ncy):
-        for c in range(ncx):
-            acc = 0
-            for cc in range(max(c - dilate, 0), min(c + dilate + 1, ncx)):
-                acc |= cells[r, cc]
-            wide[r, c] = acc
-    for r in range(ncy):
-        for c in range(ncx):
-            acc = 0
-            for rr in range(max(r - dilate, 0), min(r + dilate + 1, ncy)):
-                acc |= wide[rr, c]
-            cells[r, c] = acc
+    _or_along_rows(cells, wide, dilate)
+    _or_along_rows(wide.T, cells.T, dilate)
     for i in prange(n):
         out[i] = cells[row[i], col[i]]
