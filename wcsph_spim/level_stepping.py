@@ -157,7 +157,7 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
             self._group_sum = np.zeros_like(r.group_accel)
         if self._bits.size != fluid.state.n:
             self._bits = np.zeros(fluid.state.n, np.int64)
-        for arr in (*self._sums, self._group_sum):
+        for arr in (self._sums[5], self._group_sum):    # the cycle's sums; a step's own restart at its end
             arr[...] = 0.0
         return self._sums
 
