@@ -24,7 +24,7 @@ STAGES = {
     FluidSolver: ("build_cell_list", "_pressures", "pair_rates", "extremes", "stable_dt",
                   "update_from_level_n", "sort_fluid_by_cell"),
     ElasticSolid: ("advance",),
-    ElasticBody: ("place", "fluid_loads", "take_fluid_load", "advance"),
+    ElasticBody: ("place", "accept", "advance"),
 }
 
 

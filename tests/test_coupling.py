@@ -148,11 +148,12 @@ def test_a_probe_on_a_face_the_mesh_lacks_stops_the_run_before_it_writes(tmp_pat
 
 def test_scenes_build_only_what_they_use():
     rigid = build_scene(load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.05"]).case, CASES)
-    assert rigid.bodies and not rigid.elastic and not rigid.solids
+    assert [m.kind for m in rigid.systems] == ["body"]      # no solid solver
     elastic = build_scene(load_case(CASES / "scolan_wedge.yaml", ["discretisation.dx_m=0.04"]).case, CASES)
-    assert elastic.elastic and not elastic.bodies            # no rigid dynamics
+    assert [m.kind for m in elastic.systems] == ["elastic"]   # no rigid dynamics
     solid_only = build_scene(load_case(CASES / "clamped_plate_vibration.yaml").case, CASES)
     assert solid_only.params is None and solid_only.initial is None    # no particles
+    assert [m.kind for m in solid_only.systems] == ["solid"]
 
 
 def coarse_wedge(tmp_path, dx):
@@ -203,7 +204,7 @@ def test_the_midpoint_evaluation_sees_the_elastic_wall_at_the_midpoint(integrato
     step = integ.step
     integ.step = lambda systems, t_n, dt: (steps.append(dt), step(systems, t_n, dt))[1]
     loop = TimeLoop(solver=solver, end_time_s=3e-5, cfl=0.25, fixed_dt_s=None, sample_interval_s=1.0,
-                    elastic=scene.elastic, integrator=integ)
+                    members=scene.systems, integrator=integ)
     loop.run()
     assert len(steps) >= 3 and all(np.abs(elastic.body.solver.v[:, 1]) > 1.0)
     ahead = [float(np.median(s)) for s in seen]

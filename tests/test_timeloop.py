@@ -45,7 +45,7 @@ def oscillators(dt: float, integrator: str, end_s: float = 0.8):
 
     solver.evaluate = evaluate
     loop = TimeLoop(solver=solver, end_time_s=end_s, cfl=0.25, fixed_dt_s=dt, sample_interval_s=end_s,
-                    bodies=[body], integrator=INTEGRATORS[integrator]())
+                    members=[body], integrator=INTEGRATORS[integrator]())
     loop.run()
     t = loop.t_s                          # phase-space error: position and velocity / omega
     fluid_error = math.hypot(state.x[0] - (X_EQ + 0.1 * math.cos(OMEGA_FLUID * t)),
@@ -131,7 +131,7 @@ def free_body_oscillators(dt: float, integrator: str, end_s: float = 0.8):
 
     solver.evaluate = evaluate
     loop = TimeLoop(solver=solver, end_time_s=end_s, cfl=0.25, fixed_dt_s=dt, sample_interval_s=end_s,
-                    bodies=[body], integrator=INTEGRATORS[integrator]())
+                    members=[body], integrator=INTEGRATORS[integrator]())
     loop.run()
     t, k = loop.t_s, motion.com
     errors = []

@@ -10,8 +10,9 @@ The solid's mesh nodes are the fluid's dummy particles of that body. Each fluid 
    n, L), p the mean of the segment's two dummy pressures (NUMERICS.md section 3);
 4. the solid advances over the fluid step, sub-cycled at its own stable step, with that load held.
 
-This module is the coupling's one home: the time loop calls `ElasticBody.take_fluid_load` after
-the fluid's half-step evaluation and `ElasticBody.advance` once the fluid has stepped; the nodes'
+This module is the coupling's one home: an elastic body is a system of the time loop (core.System);
+the integrators call `ElasticBody.accept` after the fluid's half-step evaluation (step 3, with
+`fluid_node_loads`) and `ElasticBody.advance` once the fluid has stepped; the nodes'
 share of the pair forces is summed on their side of the fluid's pair pass (`fluid_rates`,
 fluid/equations.py).
 """
@@ -112,6 +113,11 @@ class ElasticBody(Checkpointed):
     outward normal (start+n_nodes .. stop-1), and their fluid forces go to their host node."""
 
     CHECKPOINT_FIELDS = ('impulse_from_fluid', 'impulse_received', 'fluid_load')
+    kind, noun = "elastic", "solid"
+    turns_freely = False
+    # the fluid's CFL step counts its fluid's speeds only: the nodes' speed enters through the water
+    # they move (as before the systems were one list; the elastic cases' steps are unchanged)
+    wall_speed_m_per_s = 0.0
 
     body: SolidBody
     group: int
@@ -134,19 +140,44 @@ class ElasticBody(Checkpointed):
         spec = self.body.spec
         self._dry_segments = self.body.mesh.faces[spec.dry_face] if spec.dry_face else None
 
-    @property
-    def name(self) -> str:
-        return self.body.name
+    name = property(lambda self: self.body.name)
+    solid = property(lambda self: self.body)             # its SolidBody
+
+    # -- as a system of the time loop (core.System) ----------------------------------------
+    def save_level_n(self) -> None:
+        """The solid steps after the fluid (`advance`), from its own state: nothing to keep."""
+
+    def stage(self, t_n: float, h: float, state: ParticleState, load: np.ndarray, final: bool) -> None:
+        if not final:                  # the evaluation after this stage sees the nodes at t_n + h
+            self.place(state, ahead_s=h)
+
+    def accept(self, dt: float, fluid, forces: np.ndarray, load: np.ndarray) -> None:
+        """Step 3, after the fluid's half-step evaluation (t_n + dt/2): the load on the nodes from the
+        same state whose pairwise forces move the fluid over dt, and the impulse the fluid feels."""
+        fluid_node_loads(self, fluid, self.fluid_load)
+        self.impulse_from_fluid += dt * forces[self.group]
+
+    def shift_dummies(self, delta: int) -> None:
+        self.start += delta
+        self.stop += delta
+
+    def checkpointed_parts(self, prefix: str) -> list:
+        return [(prefix, self), (f"{prefix}_solid", self.body.solver), (f"{prefix}_carrier", self.body.solver.carrier)]
+
+    def summary(self, max_substeps: int, min_jacobian: float) -> dict:
+        """The solid's, with the impulse the fluid exerts on it (pairwise, as the fluid feels it)
+        beside that of the tractions it received (NUMERICS.md section 3, step 5)."""
+        felt, received = self.impulse_from_fluid, self.impulse_received
+        scale = float(np.linalg.norm(felt))
+        return {"solids": {**self.body.summary(max_substeps, min_jacobian),
+                           "impulse_from_fluid_N_s_per_m": felt.tolist(), "impulse_received_N_s_per_m": received.tolist(),
+                           "momentum_mismatch": float(np.linalg.norm(received - felt) / scale) if scale > 0 else None}}
 
     def place(self, state: ParticleState, ahead_s: float = 0.0) -> None:
-        """Node positions and velocities -> dummy particles, the positions `ahead_s` seconds ahead of
-        the solid's present state at its present velocity (the fluid's predictor stage places them at
-        the time of the evaluation that follows). Their acceleration in the Adami term
-        (g - a_w) is the carrier's rigid one (zero for a carrier at constant velocity, a free
-        carrier's last acceleration otherwise), not the deformation's: feeding the nodes' own acceleration back made the hydrostatic plate (plate
-        135 kg/m^2 under 2000 kg/m^2 of water) unstable within 40-75 steps, whether taken from the
-        last substep or averaged over the fluid step; with the rigid acceleration it is stable
-        (docs/NUMERICS-notes.md, item 22)."""
+        """Node positions and velocities -> dummy particles, the positions `ahead_s` seconds ahead at
+        the present velocity (a predictor stage's evaluation time). Their wall acceleration in the
+        Adami term is the carrier's rigid one, not the deformation's, which made the hydrostatic plate
+        unstable within 40-75 steps (docs/NUMERICS-notes.md, item 22)."""
         s = self.body.solver
         pos = s.positions()
         if ahead_s:
@@ -168,51 +199,37 @@ class ElasticBody(Checkpointed):
             state.vx[g] = s.v[self.ghost_hosts, 0]
             state.vy[g] = s.v[self.ghost_hosts, 1]
 
-    # -- fluid -> solid --------------------------------------------------------------------
-    def fluid_loads(self, fluid, out: np.ndarray) -> np.ndarray:
-        """Nodal loads of the fluid [N/m] of its last evaluation, into `out`, as the case's
-        `fluid_load` says."""
-        if self.body.spec.fluid_load == "pairwise":
-            readings.dummy_forces(fluid, self.start, self.stop, self._all_forces)
-            out[:] = self._all_forces[: self.n_nodes]
-            if self.ghost_hosts.size:
-                np.add.at(out, self.ghost_hosts, self._all_forces[self.n_nodes:])
-            return out
-        return self.fluid_tractions(fluid.state, out)
-
-    def fluid_tractions(self, state: ParticleState, out: np.ndarray) -> np.ndarray:
-        """Follower tractions of the dummy pressures on the boundary segments [N/m], into `out`."""
-        p = state.p[self.start:self.start + self.n_nodes]
-        out[:] = 0.0
-        np.multiply(0.5, p[self.segments[:, 0]] + p[self.segments[:, 1]], out=self._seg_pressure)
-        face_forces(self.body.solver.positions(), self.segments, self._seg_pressure, out)
-        return out
-
-    def take_fluid_load(self, fluid, group_forces: np.ndarray, dt: float) -> None:
-        """Step 3, after the fluid's half-step evaluation (t_n + dt/2): the load on the nodes from the
-        same state whose pairwise forces move the fluid over dt, and the impulse the fluid feels."""
-        self.fluid_loads(fluid, self.fluid_load)
-        self.impulse_from_fluid += dt * group_forces[self.group]
-
-    # -- the solid over the fluid step -----------------------------------------------------
-    def loads(self, t: float, out: np.ndarray) -> np.ndarray:
-        """Case loads + the captured fluid load + gravity on the solid."""
-        self.body.external_forces(t, out)
-        out += self.fluid_load
-        if self.gravity_m_per_s2:
-            out[:, 1] -= self.gravity_m_per_s2 * self.body.solver.mass
-        return out
-
     def advance(self, t_n: float, dt: float, state: ParticleState) -> int:
         """Step 4: the solid over [t_n, t_n + dt] with the load held (sub-cycled), then step 1 for
-        the next fluid step (nodes -> dummies). Returns the number of substeps."""
-        self.loads(t_n, self._loads)
+        the next fluid step (nodes -> dummies). Returns the number of substeps. The load: the
+        case's, the captured fluid load and gravity on the solid."""
+        self.body.external_forces(t_n, self._loads)
+        self._loads += self.fluid_load
+        if self.gravity_m_per_s2:
+            self._loads[:, 1] -= self.gravity_m_per_s2 * self.body.solver.mass
         self.impulse_received += dt * self.fluid_load.sum(axis=0)
         substeps = self.body.solver.advance(dt, self._loads)
         self.place(state)
         return substeps
 
-    def penetrations(self, state: ParticleState, grid) -> tuple[int, int]:
+    def penetrations(self, state: ParticleState, dx: float, grid) -> tuple[int, int]:
         pos = self.body.solver.positions()
         return count_inside_triangles(state.n_fluid, state.x, state.y, np.ascontiguousarray(pos[:, 0]),
                                       np.ascontiguousarray(pos[:, 1]), self.body.mesh.triangles, *grid.point_args())
+
+
+def fluid_node_loads(e: ElasticBody, fluid, out: np.ndarray) -> np.ndarray:
+    """Step 3: nodal loads of the fluid [N/m] of its last evaluation, into `out`, as the case's
+    `fluid_load` says: the nodes' (and their ghosts') share of the pair forces, or the follower
+    tractions of the dummy pressures on the boundary segments."""
+    if e.body.spec.fluid_load == "pairwise":
+        readings.dummy_forces(fluid, e.start, e.stop, e._all_forces)
+        out[:] = e._all_forces[: e.n_nodes]
+        if e.ghost_hosts.size:
+            np.add.at(out, e.ghost_hosts, e._all_forces[e.n_nodes:])
+        return out
+    p = fluid.state.p[e.start:e.start + e.n_nodes]
+    out[:] = 0.0
+    np.multiply(0.5, p[e.segments[:, 0]] + p[e.segments[:, 1]], out=e._seg_pressure)
+    face_forces(e.body.solver.positions(), e.segments, e._seg_pressure, out)
+    return out

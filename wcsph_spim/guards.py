@@ -34,7 +34,7 @@ def after_step(stats, solver, solids, density_deviation_limit: float, step: int)
                                   f"t = {t:.6g} s, step {step}: node {node} at {body.mesh.nodes[node].tolist()} m")
 
 
-def at_sample(stats, solver, bodies, elastic, solids, step: int) -> None:
+def at_sample(stats, solver, members, solids, step: int) -> None:
     """Inverted solid elements (det F <= 0); fluid particles inside a tank wall, a body or a solid."""
     t = stats.t_s
     for body in solids:
@@ -47,8 +47,8 @@ def at_sample(stats, solver, bodies, elastic, solids, step: int) -> None:
         return
     s = solver.state
     checks = [("a tank wall",) + tuple(readings.tank_penetrations(solver))]
-    checks += [(f"body '{b.name}'",) + tuple(b.penetrations(s, solver.params.dx)) for b in bodies]
-    checks += [(f"solid '{e.name}'",) + tuple(e.penetrations(s, solver.grid)) for e in elastic]
+    checks += [(f"{m.noun} '{m.name}'",) + tuple(m.penetrations(s, solver.params.dx, solver.grid))
+               for m in members if m.group is not None]
     stats.max_penetrations = max(stats.max_penetrations, sum(c[1] for c in checks))
     for where, count, first in checks:
         if count:

@@ -1,16 +1,18 @@
 """Time integrators: the one home of the stepping (NUMERICS.md section 1, "Integration").
 
-Every system of a scene offers the same few stage operations through `Systems`:
-- `save()`: keep the state at t_n (fluid positions, velocities, densities; each body's kinematics);
-- `stage(t_n, h, forces)`: phi = phi^n + h F for the fluid (with the rates last evaluated) and for
-  each rigid body (with the fluid's force on it, and its moment about the centre of mass for a
-  body that turns freely);
+`Systems` holds the fluid and one list of the systems stepped beside it (core.System: rigid bodies,
+elastic solids in the water, solids alone) and offers the same few stage operations for all:
+- `save()`: keep the state at t_n (fluid positions, velocities, densities; each system's own);
+- `stage(t_n, h, forces)`: phi = phi^n + h F for the fluid (with the rates last evaluated), and each
+  system where the next evaluation sees it (a rigid body moved with the fluid's force on it, and
+  its moment about the centre of mass if it turns freely; an elastic solid's nodes h ahead);
 - `evaluate()`: the fluid's rates at the present state, and the fluid's force on every dummy group;
 - `accept(dt, forces)`: the rates of the evaluation that moves the fluid over [t_n, t_n + dt] also
   load what is coupled to it: the impulse bookkeeping (exactly what the update applies: the group
   impulses, the free bodies' impulses, angular impulses and work) and the elastic solids' nodal
   loads (coupling.py);
-- `advance_solids(t_n, dt)`: the solids over the step, sub-cycled at their own stable step.
+- `advance_solids(t_n, dt)`: what steps on its own over the step (the solids, sub-cycled at their
+  own stable step).
 
 An integrator calls them in its order; the time loop only asks it for a step. Both integrators are
 second order (tests/test_timeloop.py) and differ in one thing, the rates of the predictor:
@@ -29,37 +31,32 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from .bodies.rigid import RigidBody
-from .core import Checkpointed
-from .coupling import ElasticBody
+from .core import Checkpointed, System
 from .fluid import readings
 from .fluid.shifting import shift_fluid
 from .fluid.solver import FluidSolver, stable_dt
-from .solid.body import SolidBody
 
 
 @dataclass
 class Systems(Checkpointed):
-    """The fluid, its rigid bodies, the elastic solids coupled to it and the solids alone."""
+    """The fluid and one list of the systems stepped beside it (core.System: rigid bodies, elastic
+    solids in the water, solids alone), each given its share of the fluid's last evaluation."""
 
     CHECKPOINT_FIELDS = ('rates_current', 'group_impulse', 'body_load', 'loads_current')
 
     fluid: FluidSolver | None
-    bodies: list[RigidBody] = field(default_factory=list)
-    elastic: list[ElasticBody] = field(default_factory=list)
-    solids: list[SolidBody] = field(default_factory=list)       # without fluid
+    members: list[System] = field(default_factory=list)
     track_impulse: bool = False                        # accumulate group_impulse (an impulse probe asks)
 
     def __post_init__(self) -> None:
         groups = self.fluid.rates.group_accel.shape[1] if self.fluid is not None else 0
         self.group_impulse = np.zeros((groups, 2))
-        self._solid_loads = [np.zeros_like(s.solver.u) for s in self.solids]
-        self._needs_forces = bool(self.bodies or self.elastic or self.track_impulse)
+        self._needs_forces = self.track_impulse or any(m.group is not None for m in self.members)
         self.rates_current = False     # the fluid's rates (and cell list) belong to the present state
         self._forces = None            # the fluid's force on each group from the last evaluation
-        # each rigid body's (F_x, F_y, moment) from the last evaluation, taken with the bodies where
+        # each system's (F_x, F_y, moment) from the last evaluation, taken with the systems where
         # that evaluation saw them (checkpointed: a restored run has moved them since)
-        self.body_load = np.zeros((len(self.bodies), 3))
+        self.body_load = np.zeros((len(self.members), 3))
         self.loads_current = False
 
     def forces(self) -> np.ndarray | None:
@@ -79,16 +76,19 @@ class Systems(Checkpointed):
 
     def save(self) -> None:
         self.fluid.level_n.save(self.fluid.state)
-        for body in self.bodies:
-            body.motion.save_level_n()
+        for m in self.members:
+            m.save_level_n()
 
-    def body_loads(self, forces) -> list:
-        """Each rigid body's (F_x, F_y [N/m], moment about its centre of mass [N m/m]) from the last
-        evaluation; the moment is summed only for the bodies that turn freely."""
+    def body_loads(self, forces) -> np.ndarray:
+        """Each system's (F_x, F_y [N/m], moment about its centre of mass [N m/m]) from the last
+        evaluation; the moment is summed only for the systems that turn freely, none for a system
+        out of the water."""
         if not self.loads_current:
-            for load, body in zip(self.body_load, self.bodies):
-                load[:2] = forces[body.group]
-                load[2] = body.moment(self.fluid.state, self.fluid.rates.dummy_force) if body.motion.rotates_freely else 0.0
+            for load, m in zip(self.body_load, self.members):
+                if m.group is None:
+                    continue
+                load[:2] = forces[m.group]
+                load[2] = m.moment(self.fluid.state, self.fluid.rates.dummy_force) if m.turns_freely else 0.0
             self.loads_current = True
         return self.body_load
 
@@ -99,12 +99,8 @@ class Systems(Checkpointed):
         self.fluid.update_from_level_n(h, final)
         if final:
             shift_fluid(self.fluid)
-        for body, load in zip(self.bodies, loads):
-            body.motion.advance(t_n, h, load)
-            body.place(self.fluid.state)
-        if not final:                  # the evaluation after this stage sees the solids at t_n + h
-            for e in self.elastic:
-                e.place(self.fluid.state, ahead_s=h)
+        for m, load in zip(self.members, loads):
+            m.stage(t_n, h, self.fluid.state, load, final)
         self.rates_current = False
 
     def evaluate(self):
@@ -117,20 +113,13 @@ class Systems(Checkpointed):
     def accept(self, dt: float, forces) -> None:
         if self.track_impulse:
             self.group_impulse += dt * forces
-        for body, load in zip(self.bodies, self.body_loads(forces)):
-            body.motion.accept(dt, load)
-        for e in self.elastic:
-            e.take_fluid_load(self.fluid, forces, dt)
+        for m, load in zip(self.members, self.body_loads(forces)):
+            m.accept(dt, self.fluid, forces, load)
 
     def advance_solids(self, t_n: float, dt: float) -> int:
-        """The solids over [t_n, t_n + dt]; returns the most substeps any of them took."""
-        substeps = 0
-        for body, load in zip(self.solids, self._solid_loads):
-            body.external_forces(t_n, load)
-            substeps = max(substeps, body.solver.advance(dt, load))
-        for e in self.elastic:
-            substeps = max(substeps, e.advance(t_n, dt, self.fluid.state))
-        return substeps
+        """What steps on its own over [t_n, t_n + dt] (the solids); returns the most substeps any took."""
+        state = self.fluid.state if self.fluid is not None else None
+        return max((m.advance(t_n, dt, state) for m in self.members), default=0)
 
 
 class PredictorCorrector:

@@ -102,14 +102,12 @@ def event_lists(bits: np.ndarray, top: int, n_fluid: int, level_of: np.ndarray, 
 
 
 def place_solids(systems: Systems, t_n: float, tau: float, load_before: np.ndarray) -> None:
-    """The bodies and the elastic nodes where an event sees them: tau into the cycle, each body
-    predicted from its level n with the last cycle's load (as the PEC predictor)."""
-    for body, load in zip(systems.bodies, load_before):
-        body.motion.advance(t_n, 0.0, load)        # the present back to level n
-        body.motion.advance(t_n, tau, load)
-        body.place(systems.fluid.state)
-    for e in systems.elastic:
-        e.place(systems.fluid.state, ahead_s=tau)
+    """The systems where an event sees them: tau into the cycle, each predicted from its level n
+    with the last cycle's load (as the PEC predictor)."""
+    state = systems.fluid.state
+    for m, load in zip(systems.members, load_before):
+        m.stage(t_n, 0.0, state, load, False)      # the present back to level n (a stage's rates at it)
+        m.stage(t_n, tau, state, load, False)
 
 
 class LevelSteps(PredictEvaluateCorrect, Checkpointed):
@@ -214,13 +212,12 @@ class LevelSteps(PredictEvaluateCorrect, Checkpointed):
         np.multiply(self._sums[5], 1.0 / dt, out=r.dummy_force)
         systems.loads_changed()
         forces = systems.forces()
-        loads = systems.body_loads(forces) if systems.bodies else None
+        loads = systems.body_loads(forces)
         systems.accept(dt, forces)
-        for i, body in enumerate(systems.bodies):
-            body.motion.advance(t_n, 0.0, load_before[i])
-            body.motion.advance(t_n, 0.5 * dt, load_before[i])   # the midpoint velocity of the predictor
-            body.motion.advance(t_n, dt, loads[i])
-            body.place(fluid.state)
+        for m, before, load in zip(systems.members, load_before, loads):
+            m.stage(t_n, 0.0, fluid.state, before, False)
+            m.stage(t_n, 0.5 * dt, fluid.state, before, False)   # the midpoint velocity of the predictor
+            m.stage(t_n, dt, fluid.state, load, True)
         return systems.advance_solids(t_n, dt)
 
     def summary(self, fluid: FluidSolver, wall_time_s: float) -> dict:

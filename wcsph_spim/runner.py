@@ -35,7 +35,6 @@ from .io.probes_csv import ProbeCSV
 from .io.solid_fields import SolidFieldWriter
 from .observers import FieldRecorder, ProbeRecorder, build_probes, build_surface_profiles
 from .adaptivity import SplitMerge
-from .bodies import free_rigid
 from .scene import build_scene
 from .timeloop import TimeLoop
 from .errors import CaseError, Interrupted, MeshError, SimulationError
@@ -82,27 +81,15 @@ def fluid_summary(scene, solver: FluidSolver, stats, adaptivity=None) -> dict:
     }
 
 
-def solid_summary(body, stats) -> dict:
-    s = body.solver
-    return {"name": body.name, "nodes": len(body.mesh.nodes), "triangles": len(body.mesh.triangles),
-            "smoothing_domains": len(s.domains.areas), "critical_dt_s": s.critical_dt,
-            "stable_dt_s": s.stable_dt, "length_bound_dt_s": s.length_bound_dt(),
-            "max_substeps_per_step": stats.max_solid_substeps, "min_det_F": stats.min_jacobian,
-            **({"carrier": s.carrier_balance()} if s.carrier.free else {})}
-
-
-def free_body_summaries(bodies) -> list:
-    """The balances of each rigid body free in three degrees of freedom (bodies/free_rigid.py)."""
-    return [{"name": b.name, **free_rigid.balances(b.motion)} for b in bodies if isinstance(b.motion, free_rigid.FreeRigid)]
-
-
-def momentum_check(e) -> dict:
-    """The impulse the fluid exerts on an elastic body (pairwise, as the fluid feels it) beside the
-    impulse of the pressure tractions the solid received (NUMERICS.md section 3, step 5)."""
-    felt, received = e.impulse_from_fluid, e.impulse_received
-    scale = float(np.linalg.norm(felt))
-    return {"impulse_from_fluid_N_s_per_m": felt.tolist(), "impulse_received_N_s_per_m": received.tolist(),
-            "momentum_mismatch": float(np.linalg.norm(received - felt) / scale) if scale > 0 else None}
+def system_summaries(members, stats) -> dict:
+    """summary.json's sections of the systems (core.System.summary): `solids` (each ES-PIM solid,
+    with an elastic one's momentum check and a free carrier's balance), `free_bodies` (each rigid
+    body free in any degree of freedom, with its balances); a section without entries is left out."""
+    sections: dict[str, list] = {"solids": [], "free_bodies": []}
+    for m in members:
+        for section, entry in m.summary(stats.max_solid_substeps, stats.min_jacobian).items():
+            sections[section].append(entry)
+    return {name: entries for name, entries in sections.items() if entries}
 
 
 def _comparable(case) -> dict:
@@ -215,7 +202,7 @@ def _open_outputs(case, scene, probes, solver, out_dir: Path, resume: bool) -> O
         if solver is not None:
             field_writer = ParticleFieldWriter(out_dir, resume=resume)
             observers.append(FieldRecorder(field_writer, case.output.field_interval_s, offset))
-        all_solids = scene.solids + [e.body for e in scene.elastic]
+        all_solids = [m.solid for m in scene.systems if m.solid is not None]
         for body in all_solids:
             stem = "solid" if len(all_solids) == 1 else f"solid_{body.name}"
             writer = SolidFieldWriter(out_dir, body.mesh.nodes, body.mesh.triangles, stem, resume=resume)
@@ -243,7 +230,7 @@ def _time_loop(loaded: LoadedCase, scene, solver, outputs: Outputs, out_dir: Pat
     case = loaded.case
     loop = TimeLoop(solver=solver, end_time_s=case.time.end_time_s, cfl=case.time.cfl,
                     fixed_dt_s=case.time.fixed_dt_s, sample_interval_s=case.output.probe_interval_s,
-                    observers=outputs.observers, bodies=scene.bodies, solids=scene.solids, elastic=scene.elastic,
+                    observers=outputs.observers, members=scene.systems,
                     reorder_interval_steps=case.time.reorder_interval_steps, progress=progress,
                     track_impulse=any(p.kind == "impulse" for p in case.probes),
                     checkpoint_interval_steps=case.output.checkpoint_interval_steps,
@@ -347,10 +334,7 @@ def _summary(loaded: LoadedCase, scene, solver, loop: TimeLoop, csv_rows: int, o
         **(fluid_summary(scene, solver, stats, loop.adaptivity) if solver is not None else {}),
         **({"time_steps_by_level": loop.integrator.summary(solver, stats.wall_time_s)}
            if isinstance(loop.integrator, LevelSteps) else {}),
-        **({"solids": [solid_summary(b, stats) for b in scene.solids]
-                       + [{**solid_summary(e.body, stats), **momentum_check(e)} for e in scene.elastic]}
-           if scene.solids or scene.elastic else {}),
-        **({"free_bodies": free_body_summaries(scene.bodies)} if free_body_summaries(scene.bodies) else {}),
+        **system_summaries(loop.members, stats),
         "warnings": list(loaded.warnings),
         "errors": results["errors"],
         "theory": results["theory"],

@@ -19,6 +19,7 @@ from .bodies.rigid import RigidBody
 from .case.body_schema import Body, polygon_mass_properties
 from .case.geometry_checks import filled_block
 from .case.schema import Case
+from .solid.alone import SolidAlone
 from .solid.body import SolidBody
 from .core import FluidParameters
 from .io.tables import read_reference_csv
@@ -38,11 +39,24 @@ class Scene:
     group_names: list[str]
     solid_boxes: np.ndarray | None     # (k, 4) regions no fluid may enter: x_min, x_max, y_min, y_max
     domain: tuple[float, float, float, float] | None   # x_min, x_max, y_min, y_max a particle may reach
-    bodies: list[RigidBody]
+    # everything stepped beside the fluid, one list (core.System): rigid bodies, then elastic solids
+    # in the water; without water, the solids alone
+    systems: list[RigidBody | ElasticBody | SolidAlone]
     first_contact_s: float             # simulated time at which the first body touches the water
-    solids: list[SolidBody]            # solids alone (no fluid): advanced with their own loads
-    elastic: list[ElasticBody]         # solids coupled with the fluid
     resolution_map: ResolutionMap | None = None   # the water's spacing, boxes where they are (uniform unless refined)
+
+    def system(self, name: str) -> RigidBody | ElasticBody | SolidAlone:
+        """The system of that name (the case's checks made the names unique and the probes' valid)."""
+        return next(m for m in self.systems if m.name == name)
+
+    @property
+    def bodies(self) -> list[RigidBody]:
+        return [m for m in self.systems if isinstance(m, RigidBody)]
+
+    @property
+    def elastic(self) -> list[ElasticBody]:
+        """The solids in the water."""
+        return [m for m in self.systems if isinstance(m, ElasticBody)]
 
     @property
     def resolution(self) -> Resolution | None:
@@ -131,7 +145,7 @@ def build_scene(case: Case, case_dir: Path | None = None) -> Scene:
     solids = [SolidBody.build(spec, case.discretisation.dx_m, case_dir, level) for spec in case.solids]
     if case.fluid is None:
         return Scene(case=case, params=None, initial=None, group_names=[], solid_boxes=None, domain=None,
-                     bodies=[], first_contact_s=0.0, solids=solids, elastic=[])
+                     systems=[SolidAlone(s) for s in solids], first_contact_s=0.0)
     return build_fluid_scene(case, case_dir, solids)
 
 
@@ -339,6 +353,6 @@ def build_fluid_scene(case: Case, case_dir: Path | None, solids: list[SolidBody]
     check_box_travel(case, resolution, bodies, elastic)
     names = ["tank"] + [b.name for b in bodies] + [b.name for b in elastic]
     return Scene(case=case, params=params, initial=initial, group_names=names, solid_boxes=solid_boxes,
-                 domain=domain, bodies=bodies, first_contact_s=first_contact_time(case, bodies, body_parts, solids),
-                 solids=[], elastic=elastic,
+                 domain=domain, systems=[*bodies, *elastic],
+                 first_contact_s=first_contact_time(case, bodies, body_parts, solids),
                  resolution_map=ResolutionMap.for_particles(resolution, initial, names))

@@ -17,14 +17,11 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from .bodies.rigid import RigidBody
-from .coupling import ElasticBody
 from .fluid.solver import FluidSolver
 from .integrators import PredictEvaluateCorrect, PredictorCorrector, Systems
-from .solid.body import SolidBody
 from . import guards
 from .errors import Interrupted, SimulationError
-from .core import Checkpointed
+from .core import Checkpointed, System
 
 
 class Observer(Protocol):
@@ -72,9 +69,7 @@ class TimeLoop(Checkpointed):
     fixed_dt_s: float | None
     sample_interval_s: float
     observers: list[Observer] = field(default_factory=list)
-    bodies: list[RigidBody] = field(default_factory=list)       # moved at every fluid stage
-    solids: list[SolidBody] = field(default_factory=list)       # solids alone; advanced once a step
-    elastic: list[ElasticBody] = field(default_factory=list)    # solids coupled with the fluid
+    members: list[System] = field(default_factory=list)   # rigid bodies, elastic solids, solids alone
     reorder_interval_steps: int = 25
     density_deviation_limit: float = 0.2
     dt_floor_s: float = 1e-12
@@ -87,15 +82,15 @@ class TimeLoop(Checkpointed):
     adaptivity: ParticleChanger | None = None   # split and merge every interval_steps; None: off
 
     def __post_init__(self) -> None:
-        self.systems = Systems(fluid=self.solver, bodies=self.bodies, elastic=self.elastic, solids=self.solids,
-                               track_impulse=self.track_impulse)
+        self.systems = Systems(fluid=self.solver, members=self.members, track_impulse=self.track_impulse)
         self.step = 0                 # the loop's own position: part of a checkpoint
         self.n_samples = 0
         self.next_sample = self.sample_interval_s
         self.stop_requested = False   # set by a signal handler: checkpoint, then stop
 
-    def _all_solids(self):
-        return list(self.solids) + [e.body for e in self.elastic]
+    def solids(self) -> list:
+        """The ES-PIM solids of the systems (solid/body.SolidBody), in the water or alone."""
+        return [m.solid for m in self.members if m.solid is not None]
 
     @property
     def t_s(self) -> float:
@@ -157,9 +152,8 @@ class TimeLoop(Checkpointed):
         """The one place where the fluid count changes (splitting and merging, a restored checkpoint):
         the solver takes the new fluid and every dummy index moves by the change in count."""
         delta = self.solver.replace_fluid(fluid, kernel_sum)
-        for body in list(self.bodies) + list(self.elastic):
-            body.start += delta
-            body.stop += delta
+        for m in self.members:
+            m.shift_dummies(delta)
 
     def _one_step(self, eps: float) -> None:
         solver, stats = self.solver, self.stats
@@ -173,13 +167,13 @@ class TimeLoop(Checkpointed):
         stats.max_solid_substeps = max(stats.max_solid_substeps, substeps)
         self.step += 1
         stats.record_step(dt, self.step)
-        guards.after_step(stats, solver, self._all_solids(), self.density_deviation_limit, self.step)
+        guards.after_step(stats, solver, self.solids(), self.density_deviation_limit, self.step)
         if stats.t_s >= self.next_sample - eps:
             self.n_samples += 1
             if abs(stats.t_s - self.next_sample) <= eps:
                 stats.t_s = self.next_sample   # remove round-off so samples fall on the grid
             self.integrator.at_sample(self.systems)   # probes read pressures and the cell list of this state
-            guards.at_sample(stats, solver, self.bodies, self.elastic, self._all_solids(), self.step)
+            guards.at_sample(stats, solver, self.members, self.solids(), self.step)
             self._sample()
             self.next_sample = (self.n_samples + 1) * self.sample_interval_s
 
@@ -190,9 +184,9 @@ def stable_dt(loop: TimeLoop) -> float:
     if loop.fixed_dt_s is not None:
         return loop.fixed_dt_s
     if loop.solver is not None:
-        body_speed = max((b.speed for b in loop.bodies), default=0.0)
-        return loop.integrator.stable_dt(loop.solver, loop.cfl, body_speed)
-    return min(s.solver.stable_dt for s in loop._all_solids())
+        wall_speed = max((m.wall_speed_m_per_s for m in loop.members), default=0.0)
+        return loop.integrator.stable_dt(loop.solver, loop.cfl, wall_speed)
+    return min(s.solver.stable_dt for s in loop.solids())
 
 
 def step_dt(loop: TimeLoop) -> float:
@@ -216,11 +210,10 @@ def checkpointed_parts(loop: TimeLoop) -> list:
         out.append(("adaptivity", loop.adaptivity))
     if isinstance(loop.integrator, Checkpointed) and loop.integrator.CHECKPOINT_FIELDS:
         out.append(("integrator", loop.integrator))      # the time steps by level: each level's steps
-    out += [(f"body{i}_motion", body.motion) for i, body in enumerate(loop.bodies)]
-    for i, solid in enumerate(loop.solids):
-        out += [(f"solid{i}", solid.solver), (f"solid{i}_carrier", solid.solver.carrier)]
-    for i, e in enumerate(loop.elastic):
-        out += [(f"elastic{i}", e), (f"elastic{i}_solid", e.body.solver), (f"elastic{i}_carrier", e.body.solver.carrier)]
+    counted: dict[str, int] = {}         # each kind numbered apart: body0, body1, elastic0, ...
+    for m in loop.members:
+        i = counted[m.kind] = counted.get(m.kind, -1) + 1
+        out += m.checkpointed_parts(f"{m.kind}{i}")
     for i, obs in enumerate(loop.observers):
         parts = getattr(obs, "checkpointed_parts", None)     # a probe recorder or a field recorder
         if parts is not None:

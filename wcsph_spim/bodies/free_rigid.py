@@ -106,6 +106,9 @@ class FreeRigid(KinematicsState):
             self.gravity_work -= dt * self.mass * self.g * mean_vy
 
     # -- observed --------------------------------------------------------------------------
+    def balance_summary(self) -> dict:
+        return balances(self)
+
     @property
     def kinetic_energy(self) -> float:
         k = self.com

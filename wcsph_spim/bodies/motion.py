@@ -50,6 +50,10 @@ class KinematicsState(Checkpointed):
     def accept(self, dt: float, load: np.ndarray) -> None:
         """The load that moves the body over [t_n, t_n + dt] (bookkeeping of the free motions)."""
 
+    def balance_summary(self) -> dict:
+        """A free motion's balances for summary.json (free_rigid.balances); a prescribed one has none."""
+        return {}
+
 
 @dataclass
 class ConstantVelocity(KinematicsState):

@@ -21,6 +21,11 @@ from .motion import KinematicsState
 
 @dataclass
 class RigidBody:
+    """A system of the time loop (core.System): moved at every fluid stage by its motion."""
+
+    kind = noun = "body"
+    solid = None                  # no ES-PIM solid
+
     name: str
     group: int              # dummy group index: the fluid force on it is group_forces()[group]
     start: int              # its dummy particles are state indices start .. stop-1
@@ -30,6 +35,33 @@ class RigidBody:
     vertices: np.ndarray    # (k, 2) outline in body coordinates [m]
     motion: KinematicsState  # ConstantVelocity | VelocityHistory | FreeRigid (free_rigid.py)
     com_local: tuple[float, float] = (0.0, 0.0)   # centre of mass, body coordinates [m]: moments about it
+
+    # -- as a system of the time loop (core.System) ----------------------------------------
+    turns_freely = property(lambda self: self.motion.rotates_freely)
+
+    def save_level_n(self) -> None:
+        self.motion.save_level_n()
+
+    def stage(self, t_n: float, h: float, state: ParticleState, load: np.ndarray, final: bool) -> None:
+        self.motion.advance(t_n, h, load)
+        self.place(state)
+
+    def accept(self, dt: float, fluid, forces: np.ndarray, load: np.ndarray) -> None:
+        self.motion.accept(dt, load)
+
+    def advance(self, t_n: float, dt: float, state: ParticleState | None) -> int:
+        return 0                  # it moves with the fluid's stages, nothing of its own between them
+
+    def shift_dummies(self, delta: int) -> None:
+        self.start += delta
+        self.stop += delta
+
+    def checkpointed_parts(self, prefix: str) -> list:
+        return [(f"{prefix}_motion", self.motion)]
+
+    def summary(self, max_substeps: int, min_jacobian: float) -> dict:
+        balances = self.motion.balance_summary()
+        return {"free_bodies": {"name": self.name, **balances}} if balances else {}
 
     def place(self, state: ParticleState) -> None:
         """Move the dummy particles to the motion's current kinematics."""
@@ -74,8 +106,7 @@ class RigidBody:
 
     def centre_of_mass(self) -> tuple[float, float]:
         """World position of the centre of mass [m]."""
-        cx, cy = self.to_world(self.com_local[0], self.com_local[1])
-        return float(cx), float(cy)
+        return tuple(float(c) for c in self.to_world(self.com_local[0], self.com_local[1]))
 
     def moment(self, state: ParticleState, dummy_force: np.ndarray) -> float:
         """The fluid's moment about the centre of mass [N m/m], counter-clockwise positive: the sum of
@@ -87,7 +118,7 @@ class RigidBody:
         return float(np.sum((state.x[s] - gx) * f[:, 1]) - np.sum((state.y[s] - gy) * f[:, 0]))
 
     @property
-    def speed(self) -> float:
+    def wall_speed_m_per_s(self) -> float:
         """The largest speed of any point of the outline [m/s] (the origin's without turning)."""
         k = self.motion.now
         if not self.motion.rotates or k.omega == 0.0:
@@ -96,14 +127,13 @@ class RigidBody:
         return float(np.hypot(k.vx, k.vy) + abs(k.omega) * r)
 
     def world_vertices(self) -> np.ndarray:
-        wx, wy = self.to_world(self.vertices[:, 0], self.vertices[:, 1])
-        return np.column_stack([wx, wy])
+        return np.column_stack(self.to_world(self.vertices[:, 0], self.vertices[:, 1]))
 
     def keel_depth(self, still_water_level: float) -> float:
         """Depth of the lowest point below the still water surface [m] (negative above it)."""
         return still_water_level - float(self.world_vertices()[:, 1].min())
 
-    def penetrations(self, state: ParticleState, dx: float) -> tuple[int, int]:
+    def penetrations(self, state: ParticleState, dx: float, grid=None) -> tuple[int, int]:
         """Fluid particles past the body's first layer of dummy particles."""
         k = self.motion.now
         if not self.motion.rotates:

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..bodies.geometry import OutlineWindowSet, nearest_edges, outline_window
+from ..bodies.geometry import OutlineTiles, OutlineWindowSet, nearest_edges, outline_window
+from ..bodies.rigid import RigidBody
 from ..case.probe_schema import BodyMotionProbe, BodyPressureProbe
 from ..fluid import readings
 from ..fluid.solver import FluidSolver
@@ -22,7 +23,7 @@ class BodyMotionValue:
     velocity [m/s], the angle [deg] and angular velocity [rad/s]."""
 
     columns: list[str]
-    body: object
+    body: RigidBody
     still_water_level_m: float
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
@@ -62,8 +63,8 @@ class BodyLoadProbes:
     body's force, less the part of it tangential to the surface."""
 
     columns: list[str]
-    body: object
-    windows: object          # OutlineWindowSet (separate windows) or OutlineTiles (windows that meet)
+    body: RigidBody
+    windows: OutlineWindowSet | OutlineTiles   # OutlineWindowSet (separate windows) or OutlineTiles (windows that meet)
     spacing_m: float
     n_fluid: int
 
@@ -80,7 +81,7 @@ class BodyPressureProbes:
     """Shepard fluid pressure at points fixed on a body, moving with it [Pa]."""
 
     columns: list[str]
-    body: object
+    body: RigidBody
     local_x_m: np.ndarray
     local_y_m: np.ndarray
     h_m: np.ndarray          # the kernel of the water at the body (that of its dummies)
@@ -95,8 +96,7 @@ class BodyPressureProbes:
 
 @builds(BodyMotionProbe)
 def _body_motions(scene, probes: list) -> list:
-    bodies = {b.name: b for b in scene.bodies}
-    return [BodyMotionValue(columns=p.columns, body=bodies[p.body], still_water_level_m=scene.case.still_water_level_m)
+    return [BodyMotionValue(columns=p.columns, body=scene.system(p.body), still_water_level_m=scene.case.still_water_level_m)
             for p in probes]
 
 

@@ -119,5 +119,5 @@ def _fluid_totals(scene, probes: list) -> list:
 
 @builds(ImpulseProbe)
 def _impulses(scene, probes: list) -> list:
-    groups = {b.name: b.group for b in scene.bodies}
-    return [ImpulseValue(columns=p.columns, group=0 if p.target == "tank" else groups[p.target]) for p in probes]
+    return [ImpulseValue(columns=p.columns, group=0 if p.target == "tank" else scene.system(p.target).group)
+            for p in probes]

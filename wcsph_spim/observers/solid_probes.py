@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..coupling import ElasticBody
+from ..solid.body import SolidBody
 from ..case.probe_schema import CarrierProbe, DeflectionProbe, SolidEnergyProbe, SolidPressureProbe
 from ..errors import MeshError
 from ..fluid import readings
@@ -19,7 +21,7 @@ class DeflectionValue:
     """Displacement of a solid point, relative to the carrier, along a direction [m]."""
 
     columns: list[str]
-    body: object
+    body: SolidBody
     nodes: np.ndarray
     weights: np.ndarray
     direction: np.ndarray
@@ -37,7 +39,7 @@ class SolidPressureValue:
     body's surface probe; docs/NUMERICS-notes.md item 30) [Pa]."""
 
     columns: list[str]
-    elastic: object
+    elastic: ElasticBody
     nodes: np.ndarray        # the segment's two nodes, the solid on their left
     weights: np.ndarray
     h_m: np.ndarray          # (1,): the kernel of the water at the solid (that of its node dummies)
@@ -63,7 +65,7 @@ class SolidLoadValue:
     was given at the last step (docs/NUMERICS-notes.md item 31)."""
 
     columns: list[str]
-    elastic: object
+    elastic: ElasticBody
     segment: np.ndarray      # nearest boundary segment (its deformed normal), the solid on its left
     nodes: np.ndarray
     weights: np.ndarray
@@ -80,7 +82,7 @@ class SolidLoadValue:
 @dataclass
 class SolidEnergyValue:
     columns: list[str]
-    body: object
+    body: SolidBody
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = self.body.solver
@@ -99,10 +101,9 @@ def face_segments(elastic, face: str | None) -> np.ndarray:
 
 @builds(DeflectionProbe, SolidEnergyProbe)
 def _solid_states(scene, probes: list) -> list:
-    solids = {s.name: s for s in scene.solids} | {e.name: e.body for e in scene.elastic}
     out = []
     for p in probes:
-        body = solids[p.solid]
+        body = scene.system(p.solid).solid
         if isinstance(p, SolidEnergyProbe):
             out.append(SolidEnergyValue(columns=p.columns, body=body))
             continue
@@ -115,10 +116,9 @@ def _solid_states(scene, probes: list) -> list:
 
 @builds(SolidPressureProbe)
 def _solid_pressures(scene, probes: list) -> list:
-    elastic = {e.name: e for e in scene.elastic}
     out = []
     for p in probes:
-        e = elastic[p.solid]
+        e = scene.system(p.solid)
         if p.measure == "load":
             width = p.window_m or 2.0 * float(scene.initial.h[e.start])
             segment, nodes, weights, length = e.body.surface_window(p.x_m, p.y_m, width, face_segments(e, p.face))
@@ -137,7 +137,7 @@ class CarrierValue:
     solid plus carrier beside the impulse of what loads them (CarrierProbe)."""
 
     columns: list[str]
-    elastic: object
+    elastic: ElasticBody
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
         s = self.elastic.body.solver
@@ -149,5 +149,4 @@ class CarrierValue:
 
 @builds(CarrierProbe)
 def _carriers(scene, probes: list) -> list:
-    elastic = {e.name: e for e in scene.elastic}
-    return [CarrierValue(columns=p.columns, elastic=elastic[p.solid]) for p in probes]
+    return [CarrierValue(columns=p.columns, elastic=scene.system(p.solid)) for p in probes]

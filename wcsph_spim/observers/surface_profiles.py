@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..bodies.geometry import outline_tiles
+from ..bodies.rigid import RigidBody
 from ..case.probe_schema import SurfaceProfileProbe
 from ..errors import CaseError
 from ..fluid.solver import FluidSolver
@@ -23,7 +24,7 @@ class SurfaceProfileValue:
 
     columns: list[str]
     windows: list            # objects with measure(solver) -> list of window pressures
-    body: object | None
+    body: RigidBody | None
     still_water_level_m: float
 
     def measure(self, solver: FluidSolver, loop=None) -> list[float]:
@@ -36,8 +37,6 @@ class SurfaceProfileValue:
 def build_surface_profiles(scene: Scene) -> list[tuple[SurfaceProfileProbe, SurfaceProfileValue]]:
     """(probe, observer) of each `surface_profile` probe: its windows tile the stretch and meet."""
     case = scene.case
-    bodies = {b.name: b for b in scene.bodies}
-    elastic = {e.name: e for e in scene.elastic}
     out = []
     for p in case.probes:
         if not isinstance(p, SurfaceProfileProbe):
@@ -46,7 +45,7 @@ def build_surface_profiles(scene: Scene) -> list[tuple[SurfaceProfileProbe, Surf
         _, cx, cy = p.window_centres_m()
         loads = [f"{p.name}_{c}" for c in p.profile_columns[: p.windows]]
         if p.body is not None:
-            body = bodies[p.body]
+            body = scene.system(p.body)
             body_h = float(scene.initial.h[body.start])
             try:
                 tiles = outline_tiles(body.vertices, p.start_m, p.end_m, p.windows, case.discretisation.dx_m)
@@ -55,7 +54,7 @@ def build_surface_profiles(scene: Scene) -> list[tuple[SurfaceProfileProbe, Surf
             windows = [BodyLoadProbes(columns=loads, body=body, windows=tiles, n_fluid=scene.initial.n_fluid,
                                       spacing_m=body_h / case.discretisation.smoothing_length_ratio)]
         else:
-            body, e = None, elastic[p.solid]
+            body, e = None, scene.system(p.solid)
             segments = face_segments(e, p.face)
             windows = []
             for name, x, y in zip(loads, cx, cy):

@@ -41,11 +41,23 @@ def face_forces(positions: np.ndarray, segments: np.ndarray, pressure, out: np.n
 
 @dataclass
 class SolidBody:
+    """An elastic solid: mesh, ES-PIM solver, the case's loads, and the geometry probes ask of it.
+    In the water coupling.ElasticBody carries it; alone, solid/alone.SolidAlone."""
+
     name: str
     spec: Solid
     mesh: TriMesh
     solver: ElasticSolid
     shift: np.ndarray                 # translation applied to the mesh as specified (start_gap_m) [m]
+
+    def summary(self, max_substeps: int, min_jacobian: float) -> dict:
+        """Its entry in summary.json's `solids`: mesh, steps, and a free carrier's balance."""
+        s = self.solver
+        return {"name": self.name, "nodes": len(self.mesh.nodes), "triangles": len(self.mesh.triangles),
+                "smoothing_domains": len(s.domains.areas), "critical_dt_s": s.critical_dt,
+                "stable_dt_s": s.stable_dt, "length_bound_dt_s": s.length_bound_dt(),
+                "max_substeps_per_step": max_substeps, "min_det_F": min_jacobian,
+                **({"carrier": s.carrier_balance()} if s.carrier.free else {})}
 
     @property
     def node_spacing(self) -> float:
