@@ -162,7 +162,8 @@ class ElasticBody(Checkpointed):
         self.stop += delta
 
     def checkpointed_parts(self, prefix: str) -> list:
-        return [(prefix, self), (f"{prefix}_solid", self.body.solver), (f"{prefix}_carrier", self.body.solver.carrier)]
+        return [(prefix, self), (f"{prefix}_solid", self.body.solver),
+                *self.body.solver.carrier.checkpointed_parts(f"{prefix}_carrier")]
 
     def summary(self, max_substeps: int, min_jacobian: float) -> dict:
         """The solid's, with the impulse the fluid exerts on it (pairwise, as the fluid feels it)

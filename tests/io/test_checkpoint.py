@@ -176,7 +176,7 @@ def test_a_run_folder_holds_no_pickle_and_its_checkpoint_is_versioned_hdf5(tmp_p
     run_case(load_case(DAM, ["discretisation.dx_m=0.1", "time.end_time_s=0.02"]), tmp_path / "r")
     assert not list((tmp_path / "r").glob("*.pkl"))
     with h5py.File(tmp_path / "r" / "checkpoint.h5", "r") as h5:
-        assert h5.attrs["format"] == "wcsph-spim checkpoint" and h5.attrs["version"] == 5
+        assert h5.attrs["format"] == "wcsph-spim checkpoint" and h5.attrs["version"] == 6
         assert set(h5["particles"]) == {"x", "y", "vx", "vy", "rho", "p", "mass", "h", "ident", "group", "dummy_ax", "dummy_ay"}
         assert "_neighbour_pack" not in h5["fluid"]          # scratch is not state
 
@@ -219,10 +219,12 @@ def test_a_damaged_or_foreign_checkpoint_is_refused_with_exit_2_naming_the_file(
     assert after == before                                   # nothing rewritten
 
 
-def test_checkpoint_holds_each_state_objects_own_fields_in_the_version_5_layout(tmp_path):
+def test_checkpoint_holds_each_state_objects_own_fields_in_the_version_6_layout(tmp_path):
     """The groups and fields of a checkpoint are what each object's CHECKPOINT_FIELDS name
-    (core.Checkpointed), in the layout of checkpoint version 5 (version 3's, with the bodies' loads
-    and the carriers; 5 changed only a free fall's motion): an elastic wedge with probes and fields, so every kind of part is there."""
+    (core.Checkpointed), in the layout of checkpoint version 6 (version 3's, with the bodies' loads
+    and the carriers; 5 changed a free fall's motion, 6 the carrier's: a free one's rigid mass is its
+    own part, `elastic0_carrier_motion`): an elastic wedge with probes and fields, so every kind of
+    part is there."""
     run_case(load_case(WEDGE, ["discretisation.dx_m=0.05", "time.end_time_s=0.0002",
                                 "output.field_interval_s=0.0001"]), tmp_path)
     state = final_state(tmp_path)
@@ -238,7 +240,7 @@ def test_checkpoint_holds_each_state_objects_own_fields_in_the_version_5_layout(
         "elastic0": ["fluid_load", "impulse_from_fluid", "impulse_received"],
         "elastic0_solid": sorted(["u", "v", "f_int", "t", "_started", "substeps_last", "external_work",
                                   "support_work", "strain_energy"]),
-        "elastic0_carrier": ["acceleration", "applied_impulse", "displacement", "velocity"],
+        "elastic0_carrier": ["acceleration", "applied_impulse"],
     }
     for name, fields in expected.items():
         assert layout.pop(name) == fields, name

@@ -6,7 +6,8 @@ F the fluid's force on the body, M_G its moment about the centre of mass G, I th
 about G (per metre of depth). A fixed degree of freedom keeps its initial velocity (its acceleration
 is zero: the constraint takes the rest); a heave-only free fall is this body with x and rotation
 held. Integrated with the fluid's stages: phi^{n+1} = phi^n + dt (rates at the stage), for G's
-position and velocity and for the angle and angular velocity.
+position and velocity and for the angle and angular velocity; a solid's free carrier (solid/carrier.py)
+is this body too, stepped inside the solid's central-difference substeps (`kick`, `drift`).
 
 The body's origin, which places its dummy particles, follows from G: o = X_G - R(theta) c, with c
 the centre of mass in body coordinates; its velocity V + omega x (o - X_G) and acceleration
@@ -90,6 +91,15 @@ class FreeRigid(KinematicsState):
         ax, ay, alpha = self.accelerations(load)
         self.com = Kinematics(n.x + dt * k.vx, n.y + dt * k.vy, n.vx + dt * ax, n.vy + dt * ay, ax, ay,
                               n.theta + dt * k.omega, n.omega + dt * alpha, alpha)
+        self.now = origin_kinematics(self.com, *self.com_local)
+
+    def kick_drift(self, h_kick: float, h: float, load: np.ndarray) -> None:
+        """A staggered (central-difference) step, a solid's carrier's in its substeps:
+        V^{n+1/2} = V^{n-1/2} + h_kick A(load) (h_kick = h/2 at the start), X^{n+1} = X^n + h V^{n+1/2}."""
+        ax, ay, alpha = self.accelerations(load)
+        k = self.com
+        vx, vy, omega = k.vx + h_kick * ax, k.vy + h_kick * ay, k.omega + h_kick * alpha
+        self.com = Kinematics(k.x + h * vx, k.y + h * vy, vx, vy, ax, ay, k.theta + h * omega, omega, alpha)
         self.now = origin_kinematics(self.com, *self.com_local)
 
     def accept(self, dt: float, load: np.ndarray) -> None:

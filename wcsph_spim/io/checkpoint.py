@@ -24,9 +24,10 @@ from ..errors import CheckpointError
 
 FILE = "checkpoint.h5"
 FORMAT = "wcsph-spim checkpoint"
-VERSION = 5          # 2: particles carry their smoothing length h and start number (ident); 3: split and merge;
+VERSION = 6          # 2: particles carry their smoothing length h and start number (ident); 3: split and merge;
                      # 4: bodies turn (kinematics 9-vectors, free bodies, the bodies' loads);
-                     # 5: a heave-only free fall is a free body with x and rotation held (its fields)
+                     # 5: a heave-only free fall is a free body with x and rotation held (its fields);
+                     # 6: a free carrier is a free rigid mass (its own part, `..._carrier_motion`)
 
 # What is stored is what each object's `checkpoint_state()` gives (core.Checkpointed), under the
 # names of `TimeLoop.checkpointed_parts()`; everything else is rebuilt from the case or recomputed by

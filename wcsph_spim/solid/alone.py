@@ -47,7 +47,7 @@ class SolidAlone:
         return 0, -1
 
     def checkpointed_parts(self, prefix: str) -> list:
-        return [(prefix, self.body.solver), (f"{prefix}_carrier", self.body.solver.carrier)]
+        return [(prefix, self.body.solver), *self.body.solver.carrier.checkpointed_parts(f"{prefix}_carrier")]
 
     def summary(self, max_substeps: int, min_jacobian: float) -> dict:
         return {"solids": self.body.summary(max_substeps, min_jacobian)}

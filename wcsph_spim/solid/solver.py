@@ -90,7 +90,7 @@ class ElasticSolid(Checkpointed):
         np.subtract(f_ext, self.f_int, out=a)
         a /= self._mass_column
         if self.carrier.free:
-            self.carrier.step(h if self._started else 0.5 * h, f_ext, self.f_int, self.fixed_nodes)
+            self.carrier.step(h if self._started else 0.5 * h, h, f_ext, self.f_int, self.fixed_nodes)
         # mass-proportional damping c m (v - v_carrier): it damps the deformation, not the rigid
         # motion the supports impose (damping the absolute velocity bends a plate on a moving carrier)
         c = self.damping_per_s
@@ -116,8 +116,6 @@ class ElasticSolid(Checkpointed):
         fixed = self.fixed_nodes                # the supports' reaction f_int - f_ext does work too
         self.support_work += float(((self.f_int[fixed] - f_ext[fixed]) * du[fixed]).sum())
         self.u += du
-        if self.carrier.free:
-            self.carrier.moved(h)
         self.t += h
         self._forces()
 
