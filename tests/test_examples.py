@@ -19,5 +19,5 @@ def test_the_wedge_drop_example_runs_and_plots_the_force(tmp_path):
 
 
 def test_the_spacing_sweep_example_runs_each_spacing_and_plots_the_error(tmp_path):
-    picture = _example("dx_sweep").main(tmp_path / "sweep", spacings_m=(0.04, 0.02))
-    assert picture.is_file() and {p.name for p in (tmp_path / "sweep").iterdir()} >= {"dx_0.04", "dx_0.02"}
+    picture = _example("dx_sweep").main(tmp_path / "sweep", spacings_m=(0.05, 0.04))
+    assert picture.is_file() and {p.name for p in (tmp_path / "sweep").iterdir()} >= {"dx_0.05", "dx_0.04"}

@@ -11,6 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from wcsph_spim.analysis.hydroelastic import OneSidedPanel, Strip, SymmetricWedge, dry_modes, solve, theory_for_case
+from wcsph_spim.analysis.hydroelastic.case_theory import elastic_theory
 from wcsph_spim.analysis.hydroelastic.modes import (_tabulated, analytic_clamped_modes, fe_euler_bernoulli_modes,
                                                     fe_timoshenko_modes)
 from wcsph_spim.analysis.hydroelastic.operators import Tabulated
@@ -161,6 +162,23 @@ def test_case_theory_gives_the_run_probe_columns():
     assert panel.columns["A_deflection_m"][-1] > 0.0          # pushed into the panel
     zhao = theory_for_case(load_case(ROOT / "cases" / "zhao_wedge.yaml").case)
     assert zhao.model == "rigid wedge" and "body_force_y_N_per_m" in zhao.columns
+
+
+def test_a_theory_is_solved_once_per_model_and_each_call_gets_its_own_copy():
+    """A sweep over dx reuses the solved theory (the spacing is no input of it); any input of the
+    model (here the plates' stiffness) gives a new solution; a caller changing its result (the
+    `theory` command adds its errors to `info`) changes no later call's."""
+    scolan = ROOT / "cases" / "scolan_wedge.yaml"
+    first = theory_for_case(load_case(scolan, ["discretisation.dx_m=0.02"]).case, end_time_s=5e-4)
+    first.info["errors"] = ["changed by the caller"]
+    first.columns["B_deflection_m"][:] = 0.0
+    again = theory_for_case(load_case(scolan, ["discretisation.dx_m=0.005"]).case, end_time_s=5e-4)
+    fresh = elastic_theory(load_case(scolan).case, end_time_s=5e-4)
+    assert "errors" not in again.info and np.array_equal(again.columns["B_deflection_m"], fresh.columns["B_deflection_m"])
+    assert np.abs(fresh.columns["B_deflection_m"]).max() > 1e-4
+    stiffer = theory_for_case(load_case(scolan, ["solids.0.material.youngs_modulus_Pa=1.35e11"]).case, end_time_s=5e-4)
+    peaks = [np.abs(r.columns["B_deflection_m"]).max() for r in (stiffer, fresh)]
+    assert abs(peaks[0] / peaks[1] - 1.0) > 0.1          # 1.19 at 0.5 ms: another solution, not the kept one
 
 
 def test_theory_command_writes_csv_and_json(tmp_path):

@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 from dataclasses import dataclass, field
@@ -283,12 +284,29 @@ def reference_errors_of(loaded, result: TheoryResult) -> list[dict]:
     return out
 
 
+# Theories solved in this process, by what they are solved from: the case without its
+# discretisation and output (no model here reads them), and the end time. A spacing sweep, or a
+# notebook re-running a case, solves its theory once (case 3's hydroelastic model: 7 s a run).
+_SOLVED: dict[str, TheoryResult] = {}
+_SOLVED_KEPT = 8
+
+
 def theory_for_case(case: Case, end_time_s: float | None = None) -> TheoryResult:
-    """The model that fits the case: elastic wedge or panel first, else a rigid wedge."""
+    """The model that fits the case: elastic wedge or panel first, else a rigid wedge. Each call
+    gets its own result (its columns and info may be changed without touching a later call's)."""
     if not case.theory.enabled:
         raise NoTheory("theory.enabled is false in the case")
-    if case.solids:
-        return elastic_theory(case, end_time_s)
-    if case.bodies:
-        return rigid_wedge_theory(case, end_time_s)
-    raise NoTheory("no wedge body or elastic solid in the case")
+    inputs = case.model_dump(mode="json", exclude={"discretisation", "output"})
+    key = json.dumps([inputs, end_time_s], sort_keys=True)
+    if key not in _SOLVED:
+        if case.solids:
+            solved = elastic_theory(case, end_time_s)
+        elif case.bodies:
+            solved = rigid_wedge_theory(case, end_time_s)
+        else:
+            raise NoTheory("no wedge body or elastic solid in the case")
+        while len(_SOLVED) >= _SOLVED_KEPT:
+            _SOLVED.pop(next(iter(_SOLVED)))
+        _SOLVED[key] = solved
+    kept = _SOLVED[key]
+    return TheoryResult(kept.model, {name: values.copy() for name, values in kept.columns.items()}, copy.deepcopy(kept.info))
