@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from wcsph_spim.case.loader import load_case
+from wcsph_spim.core import System
 from wcsph_spim.runner import _build
+from wcsph_spim.scene import build_scene
 
 from tests.conftest import CASES
 
@@ -47,3 +49,19 @@ def test_rigid_body_starts_its_gap_above_the_surface_of_the_water_the_lattice_ho
     assert surface < loaded.case.fluid.blocks[0].y_max_m             # not whole cells at 7 mm
     body = scene.bodies[0]
     assert -body.keel_depth(surface) == pytest.approx(0.02, abs=1e-12)
+
+
+def test_each_kind_of_system_offers_the_whole_system_protocol():
+    """The time loop, integrators, guards, checkpoint and summary ask every system the same things
+    (core.System): a rigid body, an elastic solid in the water and a solid alone each answer all of
+    them, and a scene lists each once, in one list."""
+    wanted = set(System.__annotations__) | {n for n, v in vars(System).items() if callable(v) and not n.startswith("_")}
+    scenes = {"body": ("zhao_wedge.yaml", ["discretisation.dx_m=0.05"]),
+              "elastic": ("scolan_wedge.yaml", ["discretisation.dx_m=0.05"]),
+              "solid": ("clamped_plate_vibration.yaml", [])}
+    for kind, (name, overrides) in scenes.items():
+        loaded = load_case(CASES / name, overrides)
+        (system,) = build_scene(loaded.case, loaded.directory).systems
+        assert system.kind == kind and all(hasattr(system, n) for n in wanted), (kind, wanted - set(dir(system)))
+        assert (system.solid is None) == (kind == "body") and (system.group is None) == (kind == "solid")
+        assert system.checkpointed_parts(kind + "0")[0][0].startswith(kind + "0")

@@ -64,7 +64,7 @@ class System(Protocol):
     kind: str                  # "body", "elastic" or "solid": its checkpoint groups' prefix
     noun: str                  # how a message names it: "body 'wedge'", "solid 'plate'"
     group: int | None          # its dummies' group (the fluid force on it); None: not in the water
-    turns_freely: bool         # its load takes the fluid's moment about its centre of mass
+    turns_freely: bool         # its load takes the fluid's moment about its centre of mass (it offers moment())
     solid: "SolidBody | None"  # its ES-PIM solid (solid/body.py, not imported: core sits below it); None: rigid
     wall_speed_m_per_s: float  # the largest speed of its walls the fluid's CFL step must count
 
