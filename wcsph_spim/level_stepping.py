@@ -27,7 +27,7 @@ import numpy as np
 
 from .core import Checkpointed
 from .fluid import level_passes as lp
-from .fluid.solver import FluidSolver, LevelEvent
+from .fluid.solver import FluidSolver, LevelEvent, cfl_force_step
 from .integrators import PredictEvaluateCorrect, Systems
 
 
@@ -66,9 +66,7 @@ def level_steps_of(fluid: FluidSolver, cfl: float, body_speed: float, level_of: 
     ext = lp.level_extremes(s.n_fluid, s.h, fluid.h_min, g.n_levels, s.vx, s.vy, fluid.rates.ax, fluid.rates.ay,
                             level_of)
     h = fluid.h_min * 2.0 ** np.arange(g.n_levels)
-    dt = cfl * h / (fluid.params.c0 + np.maximum(ext[:, 0], body_speed))
-    with np.errstate(divide="ignore"):
-        dt = np.minimum(dt, np.where(ext[:, 1] > 0.0, 0.25 * np.sqrt(h / ext[:, 1]), np.inf))
+    dt = cfl_force_step(cfl, h, fluid.params.c0, np.maximum(ext[:, 0], body_speed), ext[:, 1])
     dt[ext[:, 2] == 0] = np.inf
     if not np.isfinite(dt).any():
         dt[:] = cfl * h / fluid.params.c0

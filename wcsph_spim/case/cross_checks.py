@@ -88,7 +88,7 @@ def _discretisation(case) -> Iterator[str]:
         yield (f"discretisation.time_steps_by_level steps each level with the PEC integrator: time.integrator "
                f"must be 'predict_evaluate_correct' (got '{case.time.integrator}'; fluid.formulation "
                f"'{case.fluid.formulation}')")
-    if d.time_steps_by_level and case.solids and case.fluid is not None:
+    if d.time_steps_by_level and case.solids:
         yield ("discretisation.time_steps_by_level is not available with a solid coupled to the water: the solid "
                "takes the whole cycle as its coupling step, and case 3 at dx 0.04 with a 0.02 box stopped on "
                "density_deviation at 0.57 ms where one step for all completes (docs/NUMERICS-notes.md item 29a)")

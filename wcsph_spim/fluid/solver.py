@@ -171,14 +171,19 @@ class FluidSolver(Checkpointed):
         self._extremes = None
 
 
+def cfl_force_step(cfl: float, h, c0: float, speed, accel):
+    """Paper eq. 4: CFL h/(c0 + |v|) with the force criterion 0.25 sqrt(h/|a|) (none where |a| = 0),
+    for one h or, element by element, for arrays of them [s]."""
+    dt = cfl * h / (c0 + speed)
+    with np.errstate(divide="ignore"):
+        return np.minimum(dt, np.where(np.greater(accel, 0.0), 0.25 * np.sqrt(np.divide(h, accel)), np.inf))
+
+
 def stable_dt(fluid: FluidSolver, cfl: float, extra_speed: float = 0.0) -> float:
-    """Paper eq. 4: CFL min h/(c0 + |v|), with the force criterion 0.25 min sqrt(h/|a|), both with
-    the finest h (a bound of the minimum over particles)."""
+    """Paper eq. 4 with the finest h and the fluid's largest speed and acceleration (a bound of the
+    minimum over particles)."""
     vmax, amax, _, _, _ = fluid.extremes()
-    dt = cfl * fluid.h_min / (fluid.params.c0 + max(vmax, extra_speed))
-    if amax > 0.0:
-        dt = min(dt, 0.25 * np.sqrt(fluid.h_min / amax))
-    return dt
+    return float(cfl_force_step(cfl, fluid.h_min, fluid.params.c0, max(vmax, extra_speed), amax))
 
 
 def sort_by_cell(s: ParticleState, r: FluidRates, g: CellGrid) -> None:
