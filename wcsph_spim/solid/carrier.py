@@ -34,6 +34,7 @@ class Carrier(Checkpointed):
         self.held_velocity = np.array(self.held_velocity, dtype=np.float64)
         self._weight = np.array([0.0, -(self.mass or 0.0) * self.gravity])
         self._load = np.zeros(3)
+        self._velocity, self._velocity_of = np.zeros(2), None     # a free one's, of the motion state it was read from
         # the rigid mass at the origin, turning held; its mass takes the held nodes' (`hold`)
         self.motion = None if self.mass is None else FreeRigid(
             x0=0.0, y0=0.0, theta0=0.0, com_local=(0.0, 0.0), mass=self.mass, inertia=1.0, g=0.0,
@@ -48,7 +49,11 @@ class Carrier(Checkpointed):
         """[m/s]: the held one, or a free carrier's (half a substep behind its position)."""
         if self.motion is None:
             return self.held_velocity
-        return np.array([self.motion.com.vx, self.motion.com.vy])
+        com = self.motion.com                  # read again only when the motion has stepped (or was restored)
+        if com is not self._velocity_of:
+            self._velocity[:] = com.vx, com.vy
+            self._velocity_of = com
+        return self._velocity
 
     def hold(self, held_mass: float) -> None:
         """The solid's held nodes move with the carrier: their mass joins its inertia."""
