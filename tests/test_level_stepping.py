@@ -79,6 +79,8 @@ def test_levels_at_their_own_steps_give_the_force_of_every_particle_at_the_fines
 def test_time_steps_by_level_are_refused_without_boxes_or_with_a_fixed_step():
     with pytest.raises(CaseError, match="time_steps_by_level needs discretisation.refinement"):
         load_case(CASES / "zhao_wedge.yaml", ["discretisation.time_steps_by_level=true"])
+    with pytest.raises(CaseError, match="a case without fluid has none"):      # not ignored in silence
+        load_case(CASES / "clamped_plate_vibration.yaml", ["discretisation.time_steps_by_level=true"])
     with pytest.raises(CaseError, match="time.fixed_dt_s must be null"):
         load_case(CASES / "zhao_wedge.yaml", ["discretisation.dx_m=0.02", BOXES, "discretisation.time_steps_by_level=true",
                                               "time.fixed_dt_s=1e-5"])

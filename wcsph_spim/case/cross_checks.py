@@ -31,6 +31,8 @@ def _parts(case) -> Iterator[str]:
         yield "a case needs fluid and tank, or at least one solid"
     if case.fluid is None and case.bodies:
         yield "rigid bodies need fluid and tank"
+    if case.fluid is None and case.discretisation.time_steps_by_level:
+        yield "discretisation.time_steps_by_level steps the water's levels apart: a case without fluid has none"
     solid_names = [s.name for s in case.solids]
     if len(set(solid_names)) != len(solid_names):
         yield f"solids: names must be unique, got {solid_names}"
